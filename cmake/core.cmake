@@ -1,0 +1,16 @@
+# The ROS-free estimator core: Eigen and OpenCV only.
+add_library(beacon_landing_core
+  src/core/camera_model.cpp
+  src/core/estimator_config.cpp
+  src/core/beacon_detector.cpp
+  src/core/nearest_light_field.cpp
+  src/core/particle_set.cpp
+  src/core/motion_model.cpp
+  src/core/beacon_likelihood.cpp
+  src/core/imu_buffer.cpp
+  src/core/landing_estimator.cpp)
+target_compile_options(beacon_landing_core PRIVATE ${BEACON_LANDING_WARNINGS})
+target_link_libraries(beacon_landing_core ${OpenCV_LIBS})
+install(TARGETS beacon_landing_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})

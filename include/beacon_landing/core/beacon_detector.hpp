@@ -1,0 +1,65 @@
+#pragma once
+/*! \file beacon_detector.hpp
+ *  The paper's light-source detector (its Fig. 3): local maxima standing more than k local
+ *  standard deviations above their neighbourhood, with an absolute contrast floor, sub-pixel
+ *  centroids and a cap on the count so clutter cannot blow up the time per frame.
+ *
+ *  Cost is one pass over the image for block statistics and one thresholded pass for maxima;
+ *  everything after that scales with the number of candidates, which the cap bounds.
+ */
+
+#include <cstdint>
+#include <vector>
+
+#include "beacon_landing/core/estimator_config.hpp"
+#include "beacon_landing/core/sensor_samples.hpp"
+
+namespace beacon_landing {
+
+struct Detection {
+  double u = 0.0, v = 0.0;   // sub-pixel centroid, raw image pixels (pixel centres at integers)
+  float peak = 0.0f;         // peak intensity, fraction of full scale
+  float contrast = 0.0f;     // (peak - local mean) / local std
+  float amplitude = 0.0f;    // peak - local mean, fraction of full scale; the ranking key
+  int area_px = 0;           // pixels in the centroid region
+  bool saturated = false;    // the peak is at the encoding's maximum
+};
+
+/*! Saturation statistics of a frame, for exposure control. */
+struct SaturationStats {
+  int saturated_pixels = 0;
+  int largest_saturated_blob_px = 0;  // among detections' centroid regions
+};
+
+class BeaconDetector {
+ public:
+  explicit BeaconDetector(const DetectorConfig& config);
+
+  /*! Sizes the internal buffers for frames up to this size, so detect() does not allocate. */
+  void reserve(int width, int height);
+
+  /*! Finds the lights in a grey frame; \p detections is cleared first, sorted strongest first. */
+  void detect(const GreyImageView& image, std::vector<Detection>* detections);
+
+  const SaturationStats& saturation() const { return saturation_; }
+  const DetectorConfig& config() const { return config_; }
+
+ private:
+  template <typename Pixel>
+  void detectTyped(const GreyImageView& image, std::vector<Detection>* detections);
+
+  DetectorConfig config_;
+  SaturationStats saturation_;
+  // Per-block statistics and the threshold derived from them (one entry per block).
+  std::vector<float> block_mean_, block_std_, block_threshold_, robust_mean_, robust_std_;
+  std::vector<double> block_sum_, block_sum_sq_;
+  struct Candidate {
+    float amplitude;
+    int x, y;
+  };
+  std::vector<Candidate> candidates_;
+  std::vector<int> region_stack_;
+  std::vector<std::uint8_t> region_visited_;
+};
+
+}  // namespace beacon_landing
