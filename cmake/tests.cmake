@@ -1,1 +1,12 @@
-# tests layer
+# Tests of the ROS-free core. Each other layer registers its own tests in its own cmake file.
+if(CATKIN_ENABLE_TESTING)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
+  catkin_add_gtest(test_core
+    test/core/test_camera_model.cpp
+    test/core/test_beacon_detector.cpp
+    test/core/test_nearest_light_field.cpp
+    test/core/test_particle_set.cpp
+    test/core/test_landing_estimator.cpp)
+  target_compile_options(test_core PRIVATE ${BEACON_LANDING_WARNINGS})
+  target_link_libraries(test_core beacon_landing_core gtest_main ${OpenCV_LIBS})
+endif()

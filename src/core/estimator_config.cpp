@@ -1,1 +1,115 @@
-// placeholder until the core lands
+#include "beacon_landing/core/estimator_config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace beacon_landing {
+
+namespace {
+
+/*! Collects the first violation; later checks are no-ops once one failed. */
+class RangeChecker {
+ public:
+  void inRange(const char* name, double value, double lo, double hi) {
+    if (!error_.empty()) return;
+    if (!std::isfinite(value) || value < lo || value > hi) {
+      std::ostringstream s;
+      s << name << " = " << value << " is outside [" << lo << ", " << hi << "]";
+      error_ = s.str();
+    }
+  }
+  void positive(const char* name, double value) {
+    if (!error_.empty()) return;
+    if (!std::isfinite(value) || !(value > 0.0)) {
+      std::ostringstream s;
+      s << name << " = " << value << " must be a finite positive number";
+      error_ = s.str();
+    }
+  }
+  void finite(const char* name, double value) {
+    if (!error_.empty()) return;
+    if (!std::isfinite(value)) error_ = std::string(name) + " is not finite";
+  }
+  const std::string& error() const { return error_; }
+
+ private:
+  std::string error_;
+};
+
+}  // namespace
+
+bool EstimatorConfig::validate(std::string* error) const {
+  std::string runway_error;
+  if (!runway.validate(&runway_error)) {
+    *error = "runway/beacons: " + runway_error;
+    return false;
+  }
+  RangeChecker c;
+  c.inRange("magnetic_declination_deg", magnetic_declination_rad * 57.29577951308232, -180.0, 180.0);
+
+  c.inRange("detector/k_sigma", detector.k_sigma, 0.5, 50.0);
+  c.inRange("detector/window_px", detector.window_px, 6, 512);
+  c.inRange("detector/min_contrast", detector.min_contrast, 0.0, 1.0);
+  c.inRange("detector/min_support", detector.min_support, 0.0, 4.0);
+  c.inRange("detector/max_detections", detector.max_detections, 1, 4096);
+  c.inRange("detector/min_separation_px", detector.min_separation_px, 0.0, 100.0);
+  c.inRange("detector/max_blob_area_px", detector.max_blob_area_px, 1, 1 << 20);
+  c.inRange("detector/significant_bits", detector.significant_bits, 0, 16);
+  if (c.error().empty() && detector.significant_bits > 0 && detector.significant_bits < 8) {
+    *error = "detector/significant_bits must be 0 or between 8 and 16";
+    return false;
+  }
+
+  c.inRange("filter/particle_count", filter.particle_count, 10, 2000000);
+  c.positive("filter/robust_p_px", filter.robust_p_px);
+  c.inRange("filter/robust_q", filter.robust_q, 0.1, 4.0);
+  c.positive("filter/acquisition_p_px", filter.acquisition_p_px);
+  c.inRange("filter/max_distance_px", filter.max_distance_px, 1.0, 1000.0);
+  c.inRange("filter/unexplained_light_cost", filter.unexplained_light_cost, 0.0, 100.0);
+  c.positive("filter/likelihood_gain", filter.likelihood_gain);
+  c.inRange("filter/resample_ess_ratio", filter.resample_ess_ratio, 0.0, 1.0);
+  c.inRange("filter/acquisition_min_ess_ratio", filter.acquisition_min_ess_ratio, 0.0, 1.0);
+  c.inRange("filter/injection_ratio", filter.injection_ratio, 0.0, 0.5);
+  c.inRange("filter/injection_span_m", filter.injection_span_m, 0.0, 10000.0);
+  c.inRange("filter/injection_confirm_s", filter.injection_confirm_s, 0.0, 1000.0);
+  c.inRange("filter/roughening", filter.roughening, 0.0, 10.0);
+  c.inRange("filter/yaw_noise_deg", filter.yaw_noise_deg, 0.0, 90.0);
+  c.inRange("filter/position_noise_m", filter.position_noise_m, 0.0, 100.0);
+  c.inRange("filter/track_noise_deg", filter.track_noise_deg, 0.0, 90.0);
+  c.inRange("filter/climb_noise_deg", filter.climb_noise_deg, 0.0, 90.0);
+  c.inRange("filter/speed_noise_mps", filter.speed_noise_mps, 0.0, 100.0);
+  c.inRange("filter/initial_speed_mps", filter.initial_speed_mps, 0.0, 200.0);
+  c.inRange("filter/initial_speed_sigma_mps", filter.initial_speed_sigma_mps, 0.0, 100.0);
+  c.inRange("filter/initial_climb_deg", filter.initial_climb_deg, -30.0, 30.0);
+  c.inRange("filter/initial_climb_sigma_deg", filter.initial_climb_sigma_deg, 0.0, 30.0);
+  c.inRange("filter/initial_track_sigma_deg", filter.initial_track_sigma_deg, 0.0, 90.0);
+  c.positive("filter/altimeter_sigma_m", filter.altimeter_sigma_m);
+  c.inRange("filter/altimeter_outlier_ratio", filter.altimeter_outlier_ratio, 0.0, 1.0);
+  c.inRange("filter/altimeter_max_age_s", filter.altimeter_max_age_s, 0.0, 10.0);
+  c.positive("filter/heading_sigma_deg", filter.heading_sigma_deg);
+  c.inRange("filter/heading_max_age_s", filter.heading_max_age_s, 0.0, 10.0);
+  c.positive("filter/lost_timeout_s", filter.lost_timeout_s);
+  c.inRange("filter/min_matched_beacons", filter.min_matched_beacons, 1, 1000);
+  c.inRange("filter/min_matched_ratio", filter.min_matched_ratio, 0.0, 1.0);
+  c.positive("filter/match_radius_px", filter.match_radius_px);
+  c.inRange("filter/acquire_frames", filter.acquire_frames, 1, 1000);
+  c.inRange("filter/reseed_frames", filter.reseed_frames, 1, 10000);
+  c.inRange("filter/lost_spread_growth", filter.lost_spread_growth, 1.0, 100.0);
+  c.positive("filter/imu_timeout_s", filter.imu_timeout_s);
+  c.inRange("filter/imu_max_extrapolation_s", filter.imu_max_extrapolation_s, 0.0, 1.0);
+
+  c.finite("initial_pose/x", prior.x);
+  c.finite("initial_pose/y", prior.y);
+  c.finite("initial_pose/z", prior.z);
+  c.finite("initial_pose/yaw_deg", prior.yaw_rad);
+  c.positive("initial_sigma/xy", prior.sigma_xy);
+  c.positive("initial_sigma/z", prior.sigma_z);
+  c.positive("initial_sigma/yaw_deg", prior.sigma_yaw_rad);
+  if (!c.error().empty()) {
+    *error = c.error();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace beacon_landing

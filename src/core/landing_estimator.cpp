@@ -1,1 +1,361 @@
-// placeholder until the core lands
+#include "beacon_landing/core/landing_estimator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "beacon_landing/core/beacon_likelihood.hpp"
+#include "beacon_landing/core/geometry.hpp"
+#include "beacon_landing/core/imu_buffer.hpp"
+#include "beacon_landing/core/motion_model.hpp"
+#include "beacon_landing/core/nearest_light_field.hpp"
+#include "beacon_landing/core/particle_set.hpp"
+#include "beacon_landing/core/sensor_likelihoods.hpp"
+
+namespace beacon_landing {
+
+const char* toString(EstimatorState state) {
+  switch (state) {
+    case EstimatorState::kInitializing: return "INITIALIZING";
+    case EstimatorState::kTracking: return "TRACKING";
+    case EstimatorState::kLost: return "LOST";
+  }
+  return "UNKNOWN";
+}
+
+const char* toString(InputVerdict verdict) {
+  switch (verdict) {
+    case InputVerdict::kAccepted: return "accepted";
+    case InputVerdict::kNoCamera: return "no camera model yet";
+    case InputVerdict::kNoImu: return "no IMU attitude at the image stamp";
+    case InputVerdict::kBadImage: return "image size or depth does not match the camera";
+    case InputVerdict::kStale: return "stamp not newer than the previous one";
+  }
+  return "unknown";
+}
+
+namespace {
+// While lost, the random walks widen by this factor so the cloud keeps covering the truth.
+constexpr double kLostNoiseScale = 2.0;
+// Floors of a re-seed's spread: even a confident cloud that lost lock is re-seeded this wide.
+constexpr double kReseedMinSigmaXyM = 5.0;
+constexpr double kReseedMinSigmaZM = 2.0;
+constexpr double kReseedMinSigmaYawRad = degToRad(1.0);
+}  // namespace
+
+class LandingEstimator::Impl {
+ public:
+  explicit Impl(const EstimatorConfig& config)
+      : config_(config),
+        detector_(config.detector),
+        motion_(config.filter),
+        altimeter_(config.filter),
+        heading_(config.filter, config.runway.azimuth_rad, config.magnetic_declination_rad) {
+    beacons_.setBeacons(config.runway.beacons);
+    particles_.resize(config.filter.particle_count);
+    detections_.reserve(static_cast<size_t>(config.detector.max_detections));
+    ideal_lights_.reserve(static_cast<size_t>(config.detector.max_detections));
+    reset();
+  }
+
+  void reset() {
+    rng_.reseed(config_.random_seed != 0 ? config_.random_seed
+                                         : static_cast<std::uint64_t>(
+                                               std::chrono::steady_clock::now().time_since_epoch().count()));
+    imu_.clear();
+    has_range_ = has_magnetic_ = false;
+    last_frame_stamp_ = last_range_stamp_ = last_magnetic_stamp_ = -1.0;
+    state_ = EstimatorState::kInitializing;
+    usable_streak_ = poor_streak_ = 0;
+    last_usable_stamp_ = -1.0;
+    has_previous_yaw_ = false;
+    const PriorConfig& p = config_.prior;
+    seed(Eigen::Vector3d(p.x, p.y, p.z), p.yaw_rad,
+         Eigen::Vector4d(p.sigma_xy, p.sigma_xy, p.sigma_z, p.sigma_yaw_rad), false);
+  }
+
+  /*! Draws a fresh cloud; \p keep_motion keeps each particle's own track, climb and speed
+   *  (re-seeding after a loss), otherwise they come from the configured prior. */
+  void seed(const Eigen::Vector3d& position, double yaw, const Eigen::Vector4d& sigma, bool keep_motion) {
+    const FilterConfig& f = config_.filter;
+    for (int i = 0; i < particles_.size(); ++i) {
+      particles_.x[i] = position.x() + sigma(0) * rng_.gaussian();
+      particles_.y[i] = position.y() + sigma(1) * rng_.gaussian();
+      particles_.z[i] = position.z() + sigma(2) * rng_.gaussian();
+      particles_.yaw[i] = wrapAngle(yaw + sigma(3) * rng_.gaussian());
+      if (!keep_motion) {
+        particles_.track[i] = wrapAngle(yaw + degToRad(f.initial_track_sigma_deg) * rng_.gaussian());
+        particles_.climb[i] = degToRad(f.initial_climb_deg + f.initial_climb_sigma_deg * rng_.gaussian());
+        particles_.speed[i] = std::max(0.0, f.initial_speed_mps + f.initial_speed_sigma_mps * rng_.gaussian());
+      }
+      particles_.log_weight[i] = 0.0;
+      particles_.weight[i] = 1.0 / particles_.size();
+    }
+    moments_ = particles_.moments();
+  }
+
+  void setCamera(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera) {
+    camera_ = camera;
+    base_to_camera_ = base_to_camera;
+    has_camera_ = true;
+    detector_.reserve(camera.width(), camera.height());
+  }
+
+  InputVerdict addImu(const ImuSample& s) { return imu_.add(s) ? InputVerdict::kAccepted : InputVerdict::kStale; }
+
+  InputVerdict addRange(const RangeSample& s) {
+    if (has_range_ && !(s.stamp > range_.stamp)) return InputVerdict::kStale;
+    range_ = s;
+    has_range_ = true;
+    return InputVerdict::kAccepted;
+  }
+
+  InputVerdict addMagneticField(const MagneticSample& s) {
+    if (has_magnetic_ && !(s.stamp > magnetic_.stamp)) return InputVerdict::kStale;
+    magnetic_ = s;
+    has_magnetic_ = true;
+    return InputVerdict::kAccepted;
+  }
+
+  InputVerdict processImage(const GreyImageView& image, FrameResult* result) {
+    const auto start = std::chrono::steady_clock::now();
+    if (!has_camera_) return InputVerdict::kNoCamera;
+    if (image.width != camera_.width() || image.height != camera_.height() ||
+        (image.bits_per_pixel != 8 && image.bits_per_pixel != 16) || image.data == nullptr)
+      return InputVerdict::kBadImage;
+    if (last_frame_stamp_ >= 0.0 && !(image.stamp > last_frame_stamp_)) return InputVerdict::kStale;
+
+    // Attitude at the image's stamp; without it we coast on the last known one, then give up.
+    ImuSample attitude;
+    const bool imu_fresh = imu_.attitudeAt(image.stamp, config_.filter.imu_max_extrapolation_s, &attitude);
+    if (!imu_fresh) {
+      if (imu_.empty() || !has_previous_yaw_) return InputVerdict::kNoImu;
+      attitude = last_attitude_;
+      attitude.stamp = image.stamp;
+    }
+    const bool imu_timed_out = !imu_fresh && image.stamp - imu_.newestStamp() > config_.filter.imu_timeout_s;
+
+    const Eigen::Matrix3d r_runway_base = enuToRunwayRotation(config_.runway.azimuth_rad) *
+                                          attitude.orientation_enu_base.toRotationMatrix();
+    const YawPitchRoll imu_ypr = yawPitchRollFromRotation(r_runway_base);
+    const double yaw_change = has_previous_yaw_ && imu_fresh ? wrapAngle(imu_ypr.yaw - previous_imu_yaw_) : 0.0;
+    const double dt = last_frame_stamp_ >= 0.0 ? image.stamp - last_frame_stamp_ : 0.0;
+
+    // Detection, in ideal pixels, and the nearest-light field over the ideal image.
+    detector_.detect(image, &detections_);
+    ideal_lights_.clear();
+    for (const Detection& d : detections_) ideal_lights_.push_back(camera_.pixelToIdeal({d.u, d.v}));
+    light_field_.build(ideal_lights_, camera_.idealBoundsMin().x(), camera_.idealBoundsMin().y(),
+                 camera_.idealBoundsSize().x(), camera_.idealBoundsSize().y(), config_.filter.max_distance_px);
+
+    const bool coasting = state_ == EstimatorState::kLost || imu_timed_out;
+    motion_.predict(dt, yaw_change, coasting ? kLostNoiseScale : 1.0, &particles_, &rng_);
+    // Probe for along-runway aliases until the lock has held for a while; afterwards the motion
+    // model is the better judge (near the ground a regular row looks the same one spacing on).
+    if (state_ != EstimatorState::kTracking || image.stamp - tracking_since_ < config_.filter.injection_confirm_s)
+      motion_.injectAlongRunway(&particles_, &rng_);
+
+    beacons_.prepare(camera_, base_to_camera_, imu_ypr.roll, imu_ypr.pitch);
+    if (!imu_timed_out) {
+      LikelihoodParameters lp;
+      lp.p_px = state_ == EstimatorState::kTracking ? config_.filter.robust_p_px : config_.filter.acquisition_p_px;
+      lp.q = config_.filter.robust_q;
+      lp.gain = config_.filter.likelihood_gain;
+      lp.match_radius_px = config_.filter.match_radius_px;
+      lp.unexplained_light_cost = config_.filter.unexplained_light_cost;
+      beacons_.accumulate(light_field_, lp, &particles_);
+    }
+    weighAuxiliarySensors(image.stamp, imu_ypr);
+
+    // While acquiring, temper the update so that competing modes (a beacon row shifted by one
+    // spacing looks almost the same) keep particles until the evidence separates them.
+    const double temperature =
+        state_ == EstimatorState::kTracking
+            ? 1.0
+            : particles_.temperatureForEss(config_.filter.acquisition_min_ess_ratio * particles_.size());
+    const double ess = particles_.normalize(temperature);
+    moments_ = particles_.moments();
+    const BeaconMatch match = beacons_.match(light_field_, moments_.position, moments_.yaw, config_.filter.match_radius_px);
+    updateLifecycle(image.stamp, match, imu_timed_out);
+
+    if (ess < config_.filter.resample_ess_ratio * particles_.size()) {
+      particles_.resampleSystematic(&rng_);
+      motion_.roughen(moments_, &particles_, &rng_);
+    }
+
+    previous_imu_yaw_ = imu_ypr.yaw;
+    has_previous_yaw_ = true;
+    last_attitude_ = attitude;
+    last_frame_stamp_ = image.stamp;
+
+    fillResult(image.stamp, imu_ypr, attitude.roll_pitch_variance, ess, match, result);
+    result->processing_time_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return InputVerdict::kAccepted;
+  }
+
+  void weighAuxiliarySensors(double stamp, const YawPitchRoll& attitude) {
+    // Each reading is used once: reusing one reading on several frames would count it as
+    // independent evidence again and again.
+    if (has_range_ && range_.stamp > last_range_stamp_ &&
+        std::abs(stamp - range_.stamp) <= config_.filter.altimeter_max_age_s) {
+      altimeter_.accumulate(range_, attitude.roll, attitude.pitch, stamp - range_.stamp, &particles_);
+      last_range_stamp_ = range_.stamp;
+    }
+    double heading = 0.0;
+    if (has_magnetic_ && magnetic_.stamp > last_magnetic_stamp_ &&
+        std::abs(stamp - magnetic_.stamp) <= config_.filter.heading_max_age_s &&
+        heading_.headingFromField(magnetic_.field_base, attitude.roll, attitude.pitch, &heading)) {
+      heading_.accumulate(heading, &particles_);
+      last_magnetic_stamp_ = magnetic_.stamp;
+    }
+  }
+
+  void updateLifecycle(double stamp, const BeaconMatch& match, bool imu_timed_out) {
+    const FilterConfig& f = config_.filter;
+    reseeded_ = false;
+    const bool usable = !imu_timed_out && match.matched >= f.min_matched_beacons &&
+                        match.matched >= f.min_matched_ratio * match.visible;
+    usable_streak_ = usable ? usable_streak_ + 1 : 0;
+    if (usable) last_usable_stamp_ = stamp;
+    const bool lights_present = static_cast<int>(detections_.size()) >= f.min_matched_beacons;
+    poor_streak_ = (!usable && lights_present) ? poor_streak_ + 1 : 0;
+
+    switch (state_) {
+      case EstimatorState::kTracking:
+        if (imu_timed_out || (!usable && stamp - last_usable_stamp_ > f.lost_timeout_s)) {
+          state_ = EstimatorState::kLost;
+          poor_streak_ = 0;
+        }
+        break;
+      case EstimatorState::kInitializing:
+      case EstimatorState::kLost:
+        if (usable_streak_ >= f.acquire_frames) {
+          state_ = EstimatorState::kTracking;
+          tracking_since_ = stamp;
+        } else if (poor_streak_ >= f.reseed_frames) {
+          reseedAroundEstimate();
+          poor_streak_ = 0;
+        }
+        break;
+    }
+  }
+
+  /*! Lights are in view but the cloud does not explain them: spread it out again around where
+   *  it believes it is, at least as wide as the prior while still initialising. */
+  void reseedAroundEstimate() {
+    const Eigen::Matrix4d& c = moments_.pose_covariance;
+    const double growth = config_.filter.lost_spread_growth;
+    Eigen::Vector4d sigma(std::max(kReseedMinSigmaXyM, growth * std::sqrt(c(0, 0))),
+                          std::max(kReseedMinSigmaXyM, growth * std::sqrt(c(1, 1))),
+                          std::max(kReseedMinSigmaZM, growth * std::sqrt(c(2, 2))),
+                          std::max(kReseedMinSigmaYawRad, growth * std::sqrt(c(3, 3))));
+    if (state_ == EstimatorState::kInitializing) {
+      const PriorConfig& p = config_.prior;
+      sigma = sigma.cwiseMax(Eigen::Vector4d(p.sigma_xy, p.sigma_xy, p.sigma_z, p.sigma_yaw_rad));
+    }
+    seed(moments_.position, moments_.yaw, sigma, true);
+    reseeded_ = true;
+  }
+
+  void fillResult(double stamp, const YawPitchRoll& attitude, double roll_pitch_variance, double ess,
+                  const BeaconMatch& match, FrameResult* r) const {
+    r->stamp = stamp;
+    r->state = state_;
+    r->pose.position = moments_.position;
+    r->pose.orientation = Eigen::Quaterniond(rotationFromYawPitchRoll(moments_.yaw, attitude.pitch, attitude.roll));
+    Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
+    const Eigen::Matrix4d& c4 = moments_.pose_covariance;  // x y z yaw
+    cov.topLeftCorner<3, 3>() = c4.topLeftCorner<3, 3>();
+    cov.block<3, 1>(0, 5) = c4.block<3, 1>(0, 3);
+    cov.block<1, 3>(5, 0) = c4.block<1, 3>(3, 0);
+    cov(5, 5) = c4(3, 3);
+    cov(3, 3) = cov(4, 4) = roll_pitch_variance;
+    r->pose.covariance = cov;
+    r->velocity_runway = moments_.velocity;
+    r->velocity_covariance = moments_.velocity_covariance;
+    r->effective_sample_size = ess;
+    r->visible_beacons = match.visible;
+    r->matched_beacons = match.matched;
+    r->mean_match_distance_px = match.mean_matched_distance_px;
+    r->distance_to_landing_point_m = moments_.position.head<2>().norm();
+    r->reseeded = reseeded_;
+  }
+
+  void particlePoses(std::vector<Eigen::Vector3d>* positions, std::vector<double>* yaws) const {
+    positions->resize(static_cast<size_t>(particles_.size()));
+    yaws->resize(static_cast<size_t>(particles_.size()));
+    for (int i = 0; i < particles_.size(); ++i) {
+      (*positions)[i] = Eigen::Vector3d(particles_.x[i], particles_.y[i], particles_.z[i]);
+      (*yaws)[i] = particles_.yaw[i];
+    }
+  }
+
+  double lastStamp() const {
+    return std::max({last_frame_stamp_, imu_.newestStamp(), has_range_ ? range_.stamp : -1.0,
+                     has_magnetic_ ? magnetic_.stamp : -1.0});
+  }
+
+  EstimatorConfig config_;
+  CameraModel camera_;
+  Eigen::Isometry3d base_to_camera_ = Eigen::Isometry3d::Identity();
+  bool has_camera_ = false;
+
+  BeaconDetector detector_;
+  NearestLightField light_field_;
+  BeaconLikelihood beacons_;
+  MotionModel motion_;
+  AltimeterLikelihood altimeter_;
+  HeadingLikelihood heading_;
+  ParticleSet particles_;
+  CloudMoments moments_;
+  FastRandom rng_;
+  ImuBuffer imu_;
+
+  std::vector<Detection> detections_;
+  std::vector<Eigen::Vector2d> ideal_lights_;
+  RangeSample range_;
+  MagneticSample magnetic_;
+  bool has_range_ = false, has_magnetic_ = false;
+  double last_range_stamp_ = -1.0, last_magnetic_stamp_ = -1.0, last_frame_stamp_ = -1.0;
+
+  EstimatorState state_ = EstimatorState::kInitializing;
+  int usable_streak_ = 0, poor_streak_ = 0;
+  double last_usable_stamp_ = -1.0;
+  double tracking_since_ = -1.0;
+  bool reseeded_ = false;
+  ImuSample last_attitude_;
+  double previous_imu_yaw_ = 0.0;
+  bool has_previous_yaw_ = false;
+};
+
+LandingEstimator::LandingEstimator(const EstimatorConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+LandingEstimator::~LandingEstimator() = default;
+
+void LandingEstimator::setCamera(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera) {
+  impl_->setCamera(camera, base_to_camera);
+}
+bool LandingEstimator::hasCamera() const { return impl_->has_camera_; }
+InputVerdict LandingEstimator::addImu(const ImuSample& s) { return impl_->addImu(s); }
+InputVerdict LandingEstimator::addRange(const RangeSample& s) { return impl_->addRange(s); }
+InputVerdict LandingEstimator::addMagneticField(const MagneticSample& s) { return impl_->addMagneticField(s); }
+InputVerdict LandingEstimator::processImage(const GreyImageView& image, FrameResult* result) {
+  return impl_->processImage(image, result);
+}
+void LandingEstimator::reseed(const Eigen::Vector3d& position, double yaw_rad, const Eigen::Vector4d& sigma) {
+  impl_->seed(position, yaw_rad, sigma, false);
+  impl_->state_ = EstimatorState::kInitializing;
+  impl_->usable_streak_ = impl_->poor_streak_ = 0;
+}
+void LandingEstimator::reset() { impl_->reset(); }
+EstimatorState LandingEstimator::state() const { return impl_->state_; }
+const std::vector<Detection>& LandingEstimator::lastDetections() const { return impl_->detections_; }
+void LandingEstimator::particlePoses(std::vector<Eigen::Vector3d>* positions, std::vector<double>* yaws) const {
+  impl_->particlePoses(positions, yaws);
+}
+double LandingEstimator::lastStamp() const { return impl_->lastStamp(); }
+const EstimatorConfig& LandingEstimator::config() const { return impl_->config_; }
+const CameraModel& LandingEstimator::camera() const { return impl_->camera_; }
+const Eigen::Isometry3d& LandingEstimator::baseToCamera() const { return impl_->base_to_camera_; }
+
+}  // namespace beacon_landing

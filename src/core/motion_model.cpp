@@ -1,1 +1,66 @@
-// placeholder until the core lands
+#include "beacon_landing/core/motion_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "beacon_landing/core/geometry.hpp"
+
+namespace beacon_landing {
+
+namespace {
+// A fixed-wing on final never climbs or dives steeper than this; bounding the random walk keeps
+// particles out of impossible corners of the state space.
+constexpr double kMaxClimbRad = degToRad(30.0);
+}  // namespace
+
+void MotionModel::predict(double dt, double yaw_change, double noise_scale, ParticleSet* p,
+                          FastRandom* rng) const {
+  if (!(dt > 0.0)) return;
+  const double sqrt_dt = std::sqrt(dt) * noise_scale;
+  const double yaw_sigma = degToRad(config_.yaw_noise_deg) * sqrt_dt;
+  const double track_sigma = degToRad(config_.track_noise_deg) * sqrt_dt;
+  const double climb_sigma = degToRad(config_.climb_noise_deg) * sqrt_dt;
+  const double speed_sigma = config_.speed_noise_mps * sqrt_dt;
+  const double position_sigma = config_.position_noise_m * sqrt_dt;
+  const int n = p->size();
+  for (int i = 0; i < n; ++i) {
+    p->yaw[i] = wrapAngle(p->yaw[i] + yaw_change + yaw_sigma * rng->gaussian());
+    p->track[i] = wrapAngle(p->track[i] + yaw_change + track_sigma * rng->gaussian());
+    p->climb[i] = std::clamp(p->climb[i] + climb_sigma * rng->gaussian(), -kMaxClimbRad, kMaxClimbRad);
+    p->speed[i] = std::max(0.0, p->speed[i] + speed_sigma * rng->gaussian());
+    const double horizontal = p->speed[i] * std::cos(p->climb[i]) * dt;
+    p->x[i] += horizontal * std::cos(p->track[i]) + position_sigma * rng->gaussian();
+    p->y[i] += horizontal * std::sin(p->track[i]) + position_sigma * rng->gaussian();
+    p->z[i] += p->speed[i] * std::sin(p->climb[i]) * dt + position_sigma * rng->gaussian();
+  }
+}
+
+void MotionModel::roughen(const CloudMoments& m, ParticleSet* p, FastRandom* rng) const {
+  const double k = config_.roughening;
+  if (!(k > 0.0)) return;
+  // N^(-1/d) with d = 7 state dimensions.
+  const double scale = k * std::pow(static_cast<double>(p->size()), -1.0 / 7.0);
+  const double sx = scale * std::sqrt(m.pose_covariance(0, 0));
+  const double sy = scale * std::sqrt(m.pose_covariance(1, 1));
+  const double sz = scale * std::sqrt(m.pose_covariance(2, 2));
+  const double syaw = scale * std::sqrt(m.pose_covariance(3, 3));
+  const int n = p->size();
+  for (int i = 0; i < n; ++i) {
+    p->x[i] += sx * rng->gaussian();
+    p->y[i] += sy * rng->gaussian();
+    p->z[i] += sz * rng->gaussian();
+    p->yaw[i] = wrapAngle(p->yaw[i] + syaw * rng->gaussian());
+  }
+}
+
+void MotionModel::injectAlongRunway(ParticleSet* p, FastRandom* rng) const {
+  const int n = p->size();
+  const int count = static_cast<int>(config_.injection_ratio * n + rng->uniform());
+  const double span = config_.injection_span_m;
+  for (int k = 0; k < count; ++k) {
+    const int i = std::min(n - 1, static_cast<int>(rng->uniform() * n));
+    p->x[i] += span * (2.0 * rng->uniform() - 1.0);
+  }
+}
+
+}  // namespace beacon_landing

@@ -1,1 +1,71 @@
-// placeholder until the core lands
+#include "beacon_landing/core/nearest_light_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace beacon_landing {
+
+namespace {
+// Cells of a quarter of the cap hold one to three lights in practice; smaller cells cost more to
+// build than they save per query.
+constexpr double kCellsPerCap = 4.0;
+constexpr double kMinCellPx = 4.0;
+}  // namespace
+
+void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double u0, double v0,
+                              double width, double height, double cap) {
+  cap_ = cap;
+  cap_sq_ = cap * cap;
+  cell_ = std::max(kMinCellPx, cap / kCellsPerCap);
+  inv_cell_ = 1.0 / cell_;
+  u0_ = u0;
+  v0_ = v0;
+  cols_ = std::max(1, static_cast<int>(std::ceil(width / cell_)));
+  rows_ = std::max(1, static_cast<int>(std::ceil(height / cell_)));
+  lights_.assign(lights.begin(), lights.end());
+  const size_t cells = static_cast<size_t>(cols_) * rows_;
+  bound_sq_.assign(cells, cap_sq_);
+  cell_start_.assign(cells + 1, 0);
+
+  // Cells a light can be nearest to lie within the cap of it.
+  const int reach = static_cast<int>(std::ceil(cap_ / cell_)) + 1;
+  auto for_cells_near = [&](const Eigen::Vector2d& p, auto&& visit) {
+    const int cx = static_cast<int>(std::floor((p.x() - u0_) * inv_cell_));
+    const int cy = static_cast<int>(std::floor((p.y() - v0_) * inv_cell_));
+    for (int gy = std::max(0, cy - reach); gy <= std::min(rows_ - 1, cy + reach); ++gy) {
+      for (int gx = std::max(0, cx - reach); gx <= std::min(cols_ - 1, cx + reach); ++gx) {
+        const double x_lo = u0_ + gx * cell_, y_lo = v0_ + gy * cell_;
+        const double near_dx = std::max({x_lo - p.x(), 0.0, p.x() - (x_lo + cell_)});
+        const double near_dy = std::max({y_lo - p.y(), 0.0, p.y() - (y_lo + cell_)});
+        const double far_dx = std::max(std::abs(p.x() - x_lo), std::abs(p.x() - (x_lo + cell_)));
+        const double far_dy = std::max(std::abs(p.y() - y_lo), std::abs(p.y() - (y_lo + cell_)));
+        visit(static_cast<size_t>(gy) * cols_ + gx, near_dx * near_dx + near_dy * near_dy,
+              far_dx * far_dx + far_dy * far_dy);
+      }
+    }
+  };
+  // 1) The nearest light of every point of a cell is no farther than the best "farthest corner".
+  for (const auto& p : lights_) {
+    for_cells_near(p, [&](size_t cell, double, double far_sq) {
+      bound_sq_[cell] = std::min(bound_sq_[cell], far_sq);
+    });
+  }
+  // 2) A light whose nearest point of the cell is beyond that bound can never be the nearest.
+  auto relevant = [&](size_t cell, double near_sq) { return near_sq <= bound_sq_[cell] && near_sq < cap_sq_; };
+  for (const auto& p : lights_) {
+    for_cells_near(p, [&](size_t cell, double near_sq, double) {
+      if (relevant(cell, near_sq)) ++cell_start_[cell + 1];
+    });
+  }
+  for (size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_lights_.resize(static_cast<size_t>(cell_start_[cells]));
+  std::vector<int>& cursor = fill_cursor_;  // next free slot of each cell
+  cursor.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (size_t i = 0; i < lights_.size(); ++i) {
+    for_cells_near(lights_[i], [&](size_t cell, double near_sq, double) {
+      if (relevant(cell, near_sq)) cell_lights_[static_cast<size_t>(cursor[cell]++)] = static_cast<int>(i);
+    });
+  }
+}
+
+}  // namespace beacon_landing

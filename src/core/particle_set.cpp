@@ -1,1 +1,130 @@
-// placeholder until the core lands
+#include "beacon_landing/core/particle_set.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace beacon_landing {
+
+void ParticleSet::resize(int count) {
+  for (auto* v : {&x, &y, &z, &yaw, &track, &climb, &speed, &log_weight}) v->assign(count, 0.0);
+  weight.assign(count, count > 0 ? 1.0 / count : 0.0);
+  for (auto& s : scratch_) s.assign(count, 0.0);
+  candidate_weight_.assign(count, 0.0);
+  picks_.assign(count, 0);
+}
+
+double ParticleSet::essAt(double temperature, std::vector<double>* out) const {
+  const int n = size();
+  double max_log = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    const double l = temperature * log_weight[i] + std::log(weight[i]);
+    (*out)[i] = l;
+    if (l > max_log) max_log = l;  // NaN never compares greater
+  }
+  double sum = 0.0;
+  if (std::isfinite(max_log)) {
+    for (int i = 0; i < n; ++i) {
+      const double w = std::exp((*out)[i] - max_log);
+      (*out)[i] = std::isfinite(w) ? w : 0.0;
+      sum += (*out)[i];
+    }
+  }
+  if (!(sum > 0.0)) {
+    std::fill(out->begin(), out->end(), 1.0 / n);
+    return n;
+  }
+  const double inv = 1.0 / sum;
+  double sum_sq = 0.0;
+  for (int i = 0; i < n; ++i) {
+    (*out)[i] *= inv;
+    sum_sq += (*out)[i] * (*out)[i];
+  }
+  return 1.0 / sum_sq;
+}
+
+double ParticleSet::normalize(double temperature) {
+  const double ess = essAt(temperature, &candidate_weight_);
+  weight.swap(candidate_weight_);
+  std::fill(log_weight.begin(), log_weight.end(), 0.0);
+  return ess;
+}
+
+double ParticleSet::temperatureForEss(double min_ess) const {
+  if (essAt(1.0, &candidate_weight_) >= min_ess) return 1.0;
+  double lo = 0.0, hi = 1.0;
+  for (int iter = 0; iter < 12; ++iter) {
+    const double mid = 0.5 * (lo + hi);
+    (essAt(mid, &candidate_weight_) >= min_ess ? lo : hi) = mid;
+  }
+  return std::max(lo, 1e-4);
+}
+
+void ParticleSet::resampleSystematic(FastRandom* rng) {
+  const int n = size();
+  const double step = 1.0 / n;
+  double target = rng->uniform() * step;
+  double cumulative = weight[0];
+  int source = 0;
+  for (int i = 0; i < n; ++i) {
+    while (target > cumulative && source < n - 1) cumulative += weight[++source];
+    picks_[i] = source;
+    target += step;
+  }
+  std::vector<double>* state[kStateFields] = {&x, &y, &z, &yaw, &track, &climb, &speed};
+  for (int f = 0; f < kStateFields; ++f) {
+    const std::vector<double>& from = *state[f];
+    std::vector<double>& to = scratch_[f];
+    for (int i = 0; i < n; ++i) to[i] = from[picks_[i]];
+    state[f]->swap(to);
+  }
+  std::fill(weight.begin(), weight.end(), step);
+}
+
+int ParticleSet::bestIndex() const {
+  return static_cast<int>(std::max_element(weight.begin(), weight.end()) - weight.begin());
+}
+
+namespace {
+double circularMean(const std::vector<double>& angle, const std::vector<double>& w) {
+  double s = 0.0, c = 0.0;
+  for (size_t i = 0; i < angle.size(); ++i) {
+    s += w[i] * std::sin(angle[i]);
+    c += w[i] * std::cos(angle[i]);
+  }
+  return std::atan2(s, c);
+}
+}  // namespace
+
+CloudMoments ParticleSet::moments() const {
+  CloudMoments m;
+  const int n = size();
+  if (n == 0) return m;
+  m.yaw = circularMean(yaw, weight);
+  for (int i = 0; i < n; ++i) {
+    const double cc = std::cos(climb[i]);
+    const Eigen::Vector3d v(speed[i] * cc * std::cos(track[i]), speed[i] * cc * std::sin(track[i]),
+                            speed[i] * std::sin(climb[i]));
+    m.position += weight[i] * Eigen::Vector3d(x[i], y[i], z[i]);
+    m.velocity += weight[i] * v;
+  }
+  Eigen::Matrix4d pose_cov = Eigen::Matrix4d::Zero();
+  Eigen::Matrix3d vel_cov = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    // Yaw deviations are taken on the circle so a cloud straddling +-pi is not torn apart.
+    const Eigen::Vector4d d(x[i] - m.position.x(), y[i] - m.position.y(), z[i] - m.position.z(),
+                            std::remainder(yaw[i] - m.yaw, 2.0 * 3.14159265358979323846));
+    pose_cov.noalias() += weight[i] * d * d.transpose();
+    const double cc = std::cos(climb[i]);
+    const Eigen::Vector3d dv =
+        Eigen::Vector3d(speed[i] * cc * std::cos(track[i]), speed[i] * cc * std::sin(track[i]),
+                        speed[i] * std::sin(climb[i])) -
+        m.velocity;
+    vel_cov.noalias() += weight[i] * dv * dv.transpose();
+  }
+  m.pose_covariance = pose_cov;
+  m.velocity_covariance = vel_cov;
+  return m;
+}
+
+}  // namespace beacon_landing

@@ -59,6 +59,7 @@ class BeaconDetector {
   };
   std::vector<Candidate> candidates_;
   std::vector<int> region_stack_;
+  std::vector<int> visited_list_;
   std::vector<std::uint8_t> region_visited_;
 };
 

@@ -53,6 +53,10 @@ class CameraModel {
   Eigen::Vector2d pixelToIdeal(const Eigen::Vector2d& pixel) const;
   Eigen::Vector2d idealToPixel(const Eigen::Vector2d& ideal) const;
 
+  /*! Bounding box of the ideal pixels the sensor sees (the undistorted image border). */
+  Eigen::Vector2d idealBoundsMin() const { return {grid_origin_u_, grid_origin_v_}; }
+  Eigen::Vector2d idealBoundsSize() const { return Eigen::Vector2d(grid_cols_, grid_rows_) / inv_grid_cell_; }
+
   /*! True when an ideal pixel is seen by the real sensor (maps inside the raw image). Uses a
    *  lookup grid built once in create(), so it costs a few instructions per call. */
   bool idealIsInImage(double u, double v) const {

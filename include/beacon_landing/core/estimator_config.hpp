@@ -14,35 +14,51 @@ struct DetectorConfig {
   double k_sigma = 2.5;              // detector/k_sigma: peak above local mean, in local std devs
   int window_px = 48;                // detector/window_px: side of the local neighbourhood
   double min_contrast = 0.03;        // detector/min_contrast: peak above local mean, fraction of full scale
+  double min_support = 0.3;          // detector/min_support: 4-neighbour excess over the peak's; rejects hot pixels
   int max_detections = 64;           // detector/max_detections: strongest kept per frame
   double min_separation_px = 3.0;    // detector/min_separation_px: closer peaks are one light
-  int max_blob_area_px = 400;        // detector/max_blob_area_px: centroid region cap per light
+  int max_blob_area_px = 2500;       // detector/max_blob_area_px: centroid region cap per light
+  int significant_bits = 0;          // detector/significant_bits: of mono16 data (e.g. 12); 0 = all 16
 };
 
 struct FilterConfig {
   int particle_count = 2000;          // filter/particle_count
-  double robust_p_px = 2.0;           // filter/robust_p_px: the paper's P, distance scale in pixels
-  double robust_q = 1.0;              // filter/robust_q: the paper's q (1 saturates at 1)
+  double robust_p_px = 1.0;           // filter/robust_p_px: the paper's P, distance scale in pixels
+  double robust_q = 1.0;              // filter/robust_q: the paper's q (1: each beacon's cost saturates at 1)
+  double acquisition_p_px = 8.0;      // filter/acquisition_p_px: wider P while acquiring (larger basin)
+  double max_distance_px = 48.0;      // filter/max_distance_px: distances saturate here; unseen beacons cost this
+  double unexplained_light_cost = 0.5;  // filter/unexplained_light_cost: per strong light no beacon explains
   double likelihood_gain = 1.0;       // filter/likelihood_gain: log-weight per unit of robust cost
   double resample_ess_ratio = 0.5;    // filter/resample_ess_ratio: resample when ESS < ratio * N
-  double yaw_noise_deg = 0.05;        // filter/yaw_noise_deg: per frame, added to the IMU yaw change
-  double position_noise_m = 0.05;     // filter/position_noise_m: per sqrt(second)
-  double track_noise_deg = 0.5;       // filter/track_noise_deg: movement azimuth random walk per sqrt(s)
-  double climb_noise_deg = 0.3;       // filter/climb_noise_deg: movement pitch random walk per sqrt(s)
-  double speed_noise_mps = 0.5;       // filter/speed_noise_mps: speed random walk per sqrt(s)
+  double acquisition_min_ess_ratio = 0.2;  // filter/acquisition_min_ess_ratio: tempering keeps ESS above this while acquiring
+  double injection_ratio = 0.01;      // filter/injection_ratio: fraction of particles probing along the runway per frame
+  double injection_span_m = 150.0;    // filter/injection_span_m: half-width of those probes' jumps
+  double injection_confirm_s = 3.0;   // filter/injection_confirm_s: probing goes on this long into TRACKING
+  double roughening = 0.5;            // filter/roughening: jitter after resampling, fraction of spread * N^(-1/7)
+  double yaw_noise_deg = 0.2;         // filter/yaw_noise_deg: per sqrt(second), added to the IMU yaw change
+  double position_noise_m = 0.3;     // filter/position_noise_m: per sqrt(second)
+  double track_noise_deg = 1.0;       // filter/track_noise_deg: movement azimuth random walk per sqrt(s)
+  double climb_noise_deg = 0.5;       // filter/climb_noise_deg: movement pitch random walk per sqrt(s)
+  double speed_noise_mps = 2.0;       // filter/speed_noise_mps: speed random walk per sqrt(s)
   double initial_speed_mps = 25.0;    // filter/initial_speed_mps: prior mean ground speed
-  double initial_speed_sigma_mps = 5.0;
-  double initial_climb_deg = -3.0;    // filter/initial_climb_deg: prior flight-path angle
-  double initial_climb_sigma_deg = 2.0;
-  double initial_track_sigma_deg = 10.0;  // around the prior yaw (crab angle unknown)
+  double initial_speed_sigma_mps = 3.0;   // filter/initial_speed_sigma_mps
+  double initial_climb_deg = -3.0;    // filter/initial_climb_deg: prior flight-path angle (negative descends)
+  double initial_climb_sigma_deg = 1.5;   // filter/initial_climb_sigma_deg
+  double initial_track_sigma_deg = 5.0;   // filter/initial_track_sigma_deg: around the prior yaw (crab unknown)
   double altimeter_sigma_m = 0.3;     // filter/altimeter_sigma_m
-  double altimeter_outlier_ratio = 0.1;  // filter/altimeter_outlier_ratio: mixture weight of outliers
+  double altimeter_outlier_ratio = 0.1;   // filter/altimeter_outlier_ratio: mixture weight of outliers
+  double altimeter_max_age_s = 0.1;   // filter/altimeter_max_age_s: older readings are not used
   double heading_sigma_deg = 5.0;     // filter/heading_sigma_deg: magnetometer heading likelihood
+  double heading_max_age_s = 0.2;     // filter/heading_max_age_s
   double lost_timeout_s = 1.0;        // filter/lost_timeout_s: no usable beacons this long -> LOST
+  int min_matched_beacons = 3;        // filter/min_matched_beacons: fewer matched -> frame not usable
   double min_matched_ratio = 0.5;     // filter/min_matched_ratio: of visible beacons, to call a frame usable
-  double match_radius_px = 4.0;       // filter/match_radius_px: a beacon within this of a light is matched
+  double match_radius_px = 3.0;       // filter/match_radius_px: a beacon within this of a light is matched
+  int acquire_frames = 5;             // filter/acquire_frames: usable frames in a row to declare TRACKING
+  int reseed_frames = 10;             // filter/reseed_frames: poor frames in a row with beacons before re-seeding
   double lost_spread_growth = 2.0;    // filter/lost_spread_growth: re-seed spread, multiple of the last sigma
   double imu_timeout_s = 1.0;         // filter/imu_timeout_s: coast without IMU this long, then LOST
+  double imu_max_extrapolation_s = 0.1;  // filter/imu_max_extrapolation_s: image ahead of the newest IMU sample
 };
 
 /*! The INS prior: where the approach starts, in the runway frame. */

@@ -1,0 +1,75 @@
+#pragma once
+/*! \file beacon_likelihood.hpp
+ *  The paper's measurement model (eq. 1 and 3). Each particle's ground-plane homography
+ *  H = K [r1 r2 t] (camera extrinsics included) projects the known beacons into ideal pixels;
+ *  the nearest-light distance D under each projection is scored with the saturating robust cost
+ *  D / (D + P)^q, and log w = -gain * sum(cost). Beacons behind the camera or outside the image
+ *  cost as much as a beacon with no light near it, so a particle cannot gain weight by looking
+ *  away from the runway. Lights that no beacon explains cost too (a one-bit-per-light reverse
+ *  term). No beacon labelling is needed.
+ */
+
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "beacon_landing/core/camera_model.hpp"
+#include "beacon_landing/core/nearest_light_field.hpp"
+#include "beacon_landing/core/particle_set.hpp"
+
+namespace beacon_landing {
+
+/*! Shape of the robust cost for one frame (P widens while acquiring). */
+struct LikelihoodParameters {
+  double p_px = 1.0;
+  double q = 1.0;
+  double gain = 1.0;
+  double match_radius_px = 3.0;
+  /*! Cost of a strong light that no beacon of the particle explains. Without it a particle one
+   *  beacon spacing further along a regular row, whose nearest pair is out of view, fits as well
+   *  as the truth: only the far pair it leaves unexplained tells them apart. */
+  double unexplained_light_cost = 0.5;
+};
+
+/*! How well one pose explains the frame, for the lifecycle and the status message. */
+struct BeaconMatch {
+  int visible = 0;
+  int matched = 0;
+  double mean_matched_distance_px = 0.0;
+};
+
+class BeaconLikelihood {
+ public:
+  void setBeacons(const std::vector<Eigen::Vector2d>& beacons) { beacons_ = beacons; }
+
+  /*! Per frame: the parts of the projection that all particles share (roll and pitch come
+   *  from the IMU, so only yaw and position differ between particles). */
+  void prepare(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera, double roll,
+               double pitch);
+
+  /*! Adds the beacon log-likelihood of every particle to its log weight. */
+  void accumulate(const NearestLightField& field, const LikelihoodParameters& parameters,
+                  ParticleSet* particles) const;
+
+  /*! Scores one pose (the estimate): visible beacons, and those within \p match_radius_px. */
+  BeaconMatch match(const NearestLightField& field, const Eigen::Vector3d& position, double yaw,
+                    double match_radius_px) const;
+
+  /*! Ideal-pixel projections of the beacons seen from a pose; false entries in \p visible are
+   *  behind the camera or outside the image. */
+  void project(const Eigen::Vector3d& position, double yaw, std::vector<Eigen::Vector2d>* ideal,
+               std::vector<bool>* visible) const;
+
+ private:
+  /*! Rows of the homography for a particle: h = H * (bx, by, 1). */
+  Eigen::Matrix3d homography(double x, double y, double z, double yaw) const;
+
+  std::vector<Eigen::Vector2d> beacons_;
+  const CameraModel* camera_ = nullptr;
+  Eigen::Matrix3d k_times_m_ = Eigen::Matrix3d::Identity();  // K * R_bc^T * R_pr^T
+  Eigen::Vector3d camera_offset_ = Eigen::Vector3d::Zero();   // R_pr * t_bc
+  // Reused by match() so that scoring the estimate does not allocate per frame.
+  mutable std::vector<Eigen::Vector2d> match_ideal_;
+  mutable std::vector<bool> match_visible_;
+};
+
+}  // namespace beacon_landing

@@ -1,0 +1,64 @@
+#pragma once
+/*! \file particle_set.hpp
+ *  The particles of the paper's state (position, azimuth, movement azimuth and pitch, speed) in
+ *  structure-of-arrays form, so that the per-frame loops stream through memory and vectorise.
+ *  Weights live in log space until normalise(), which subtracts the maximum (amcl's lesson).
+ */
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "beacon_landing/core/fast_random.hpp"
+
+namespace beacon_landing {
+
+/*! Weighted mean and covariance of the cloud; yaw and track use circular statistics. */
+struct CloudMoments {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // runway frame
+  /*! Covariance of (x, y, z, yaw). */
+  Eigen::Matrix4d pose_covariance = Eigen::Matrix4d::Identity();
+  Eigen::Matrix3d velocity_covariance = Eigen::Matrix3d::Identity();
+};
+
+class ParticleSet {
+ public:
+  /*! Allocates every buffer once; nothing below allocates for the same count. */
+  void resize(int count);
+  int size() const { return static_cast<int>(x.size()); }
+
+  /*! Multiplies the weights by exp(temperature * log_weight) and normalises them; uniform if every
+   *  weight vanishes or is NaN. log_weight is reset to zero. Returns Kish's effective sample size. */
+  double normalize(double temperature = 1.0);
+  /*! The largest temperature in (0, 1] whose update keeps the effective sample size at or above
+   *  \p min_ess (bisection). Tempering lets evidence accumulate over frames instead of collapsing
+   *  the cloud onto whichever mode happened to hold the most particles in the first frame. */
+  double temperatureForEss(double min_ess) const;
+  /*! Systematic (low-variance) resampling; weights become uniform. */
+  void resampleSystematic(FastRandom* rng);
+  /*! Moments under the current normalised weights. */
+  CloudMoments moments() const;
+  /*! Index of the largest weight. */
+  int bestIndex() const;
+
+  // State, one entry per particle.
+  std::vector<double> x, y, z;   // position of the base frame in the runway frame, m
+  std::vector<double> yaw;       // azimuth of the base x axis, rad, CCW from the runway x axis
+  std::vector<double> track;     // azimuth of the movement direction, rad
+  std::vector<double> climb;     // pitch of the movement direction (flight-path angle), rad, up positive
+  std::vector<double> speed;     // ground speed, m/s
+  std::vector<double> log_weight;  // accumulated by the likelihoods, reset by normalize()
+  std::vector<double> weight;      // normalised, valid after normalize()
+
+ private:
+  /*! Normalised weights of the update at \p temperature, into \p out; returns their ESS. */
+  double essAt(double temperature, std::vector<double>* out) const;
+
+  static constexpr int kStateFields = 7;
+  mutable std::vector<double> candidate_weight_;
+  std::vector<double> scratch_[kStateFields];
+  std::vector<int> picks_;
+};
+
+}  // namespace beacon_landing

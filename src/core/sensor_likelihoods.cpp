@@ -1,0 +1,69 @@
+#include "beacon_landing/core/sensor_likelihoods.hpp"
+
+#include <cmath>
+
+#include "beacon_landing/core/geometry.hpp"
+
+namespace beacon_landing {
+
+namespace {
+// The altimeter must look at least this much downward for a plane-range prediction.
+constexpr double kMinDownwardCosine = 0.3;
+// Outlier density of the heading mixture: uniform over the circle.
+constexpr double kUniformHeadingDensity = 1.0 / (2.0 * kPi);
+// A horizontal field component below this fraction of the total gives no usable bearing.
+constexpr double kMinHorizontalFraction = 0.05;
+}  // namespace
+
+bool AltimeterLikelihood::accumulate(const RangeSample& range, double roll, double pitch,
+                                     double dt_to_frame, ParticleSet* p) const {
+  const Eigen::Matrix3d r_pr = rotationFromYawPitchRoll(0.0, pitch, roll);
+  // Yaw does not change the sensor's height or the vertical part of its axis.
+  const Eigen::Vector3d axis = r_pr * range.base_to_sensor.linear() * Eigen::Vector3d::UnitX();
+  if (-axis.z() < kMinDownwardCosine) return false;
+  const double sensor_height_offset = (r_pr * range.base_to_sensor.translation()).z();
+  const double sigma = config_.altimeter_sigma_m;
+  const double inlier_norm = 1.0 / (std::sqrt(2.0 * kPi) * sigma);
+  // Outliers spread uniformly over a generous span of ranges.
+  const double outlier_density = config_.altimeter_outlier_ratio / std::max(10.0, 4.0 * range.range);
+  const double inlier_ratio = 1.0 - config_.altimeter_outlier_ratio;
+  const int n = p->size();
+  for (int i = 0; i < n; ++i) {
+    const double z_then = p->z[i] - p->speed[i] * std::sin(p->climb[i]) * dt_to_frame;
+    const double height = z_then + sensor_height_offset;
+    const double predicted = height / -axis.z();
+    const double r = (range.range - predicted) / sigma;
+    const double density = inlier_ratio * inlier_norm * std::exp(-0.5 * r * r) + outlier_density;
+    p->log_weight[i] += std::log(density);
+  }
+  return true;
+}
+
+bool HeadingLikelihood::headingFromField(const Eigen::Vector3d& field_base, double roll, double pitch,
+                                         double* yaw_runway) const {
+  // Rotate the field into the yaw-only (level) frame of the body; its horizontal direction is
+  // magnetic north seen from the nose.
+  const Eigen::Vector3d level = rotationFromYawPitchRoll(0.0, pitch, roll) * field_base;
+  const double horizontal = level.head<2>().norm();
+  if (!(horizontal > kMinHorizontalFraction * level.norm())) return false;
+  const double north_bearing_in_body = std::atan2(level.y(), level.x());  // CCW from the nose
+  // Magnetic north lies at ENU yaw pi/2 - declination, the runway axis at pi/2 - azimuth.
+  const double yaw_enu = (kPi / 2.0 - declination_rad_) - north_bearing_in_body;
+  *yaw_runway = wrapAngle(yaw_enu - runwayAxisEnuYaw(runway_azimuth_rad_));
+  return true;
+}
+
+void HeadingLikelihood::accumulate(double measured_yaw_runway, ParticleSet* p) const {
+  const double sigma = degToRad(config_.heading_sigma_deg);
+  const double inlier_norm = 1.0 / (std::sqrt(2.0 * kPi) * sigma);
+  // A hard-iron offset or a nearby motor makes heading outliers common: keep a fat floor.
+  constexpr double kOutlierRatio = 0.1;
+  const int n = p->size();
+  for (int i = 0; i < n; ++i) {
+    const double r = wrapAngle(p->yaw[i] - measured_yaw_runway) / sigma;
+    p->log_weight[i] += std::log((1.0 - kOutlierRatio) * inlier_norm * std::exp(-0.5 * r * r) +
+                                 kOutlierRatio * kUniformHeadingDensity);
+  }
+}
+
+}  // namespace beacon_landing

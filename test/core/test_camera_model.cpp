@@ -1,0 +1,110 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/calib3d.hpp>
+
+#include "beacon_landing/core/beacon_likelihood.hpp"
+#include "synthetic_scene.hpp"
+
+using namespace beacon_landing;
+
+namespace {
+
+void expectMatchesOpenCv(const CameraModel& camera) {
+  cv::Mat k(3, 3, CV_64F);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) k.at<double>(r, c) = camera.K()(r, c);
+  std::vector<double> d = camera.distortion();
+  std::vector<cv::Point3d> points;
+  for (double x = -0.5; x <= 0.5; x += 0.1)
+    for (double y = -0.4; y <= 0.4; y += 0.1) points.emplace_back(x * 10.0, y * 10.0, 10.0);
+  std::vector<cv::Point2d> expected;
+  cv::projectPoints(points, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), k, d, expected);
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector2d p = camera.projectToPixel({points[i].x, points[i].y, points[i].z});
+    EXPECT_NEAR(p.x(), expected[i].x, 1e-6);
+    EXPECT_NEAR(p.y(), expected[i].y, 1e-6);
+  }
+}
+
+}  // namespace
+
+TEST(CameraModel, ProjectionMatchesOpenCvWithoutDistortion) { expectMatchesOpenCv(test::makeCamera(false)); }
+
+TEST(CameraModel, ProjectionMatchesOpenCvRationalPolynomial) { expectMatchesOpenCv(test::makeCamera(true)); }
+
+TEST(CameraModel, ProjectionMatchesOpenCvPlumbBob) {
+  Eigen::Matrix3d k;
+  k << 1200, 0, 640, 0, 1200, 512, 0, 0, 1;
+  CameraModel camera;
+  std::string error;
+  ASSERT_TRUE(CameraModel::create(1280, 1024, k, DistortionModel::kPlumbBob, {-0.3, 0.12, 0.002, -0.001, -0.02},
+                                  &camera, &error))
+      << error;
+  expectMatchesOpenCv(camera);
+}
+
+TEST(CameraModel, UndistortionInvertsDistortionAcrossTheImage) {
+  const CameraModel camera = test::makeCamera(true);
+  for (double u = 0; u <= camera.width(); u += 40) {
+    for (double v = 0; v <= camera.height(); v += 40) {
+      const Eigen::Vector2d ideal = camera.pixelToIdeal({u, v});
+      const Eigen::Vector2d back = camera.idealToPixel(ideal);
+      EXPECT_NEAR(back.x(), u, 1e-6);
+      EXPECT_NEAR(back.y(), v, 1e-6);
+      // Corners lie on the visibility grid's cell edges; sample inside.
+      if (u > 4 && v > 4 && u < camera.width() - 4 && v < camera.height() - 4) {
+        EXPECT_TRUE(camera.idealIsInImage(ideal.x(), ideal.y())) << u << " " << v;
+      }
+    }
+  }
+  const Eigen::Vector2d outside = camera.pixelToIdeal({-30.0, 100.0});
+  EXPECT_FALSE(camera.idealIsInImage(outside.x(), outside.y()));
+}
+
+TEST(CameraModel, RejectsUncalibratedAndWrongDistortion) {
+  CameraModel camera;
+  std::string error;
+  EXPECT_FALSE(CameraModel::create(640, 512, Eigen::Matrix3d::Zero(), DistortionModel::kNone, {}, &camera, &error));
+  EXPECT_NE(error.find("focal"), std::string::npos);
+  Eigen::Matrix3d k;
+  k << 900, 0, 320, 0, 900, 256, 0, 0, 1;
+  EXPECT_FALSE(CameraModel::create(640, 512, k, DistortionModel::kPlumbBob, {0.1, 0.2, 0.0}, &camera, &error));
+  EXPECT_NE(error.find("5 coefficients"), std::string::npos);
+  EXPECT_FALSE(CameraModel::create(0, 512, k, DistortionModel::kNone, {}, &camera, &error));
+  DistortionModel model;
+  EXPECT_FALSE(parseDistortionModel("fisheye9", &model));
+  EXPECT_TRUE(parseDistortionModel("rational_polynomial", &model));
+  EXPECT_EQ(model, DistortionModel::kRationalPolynomial);
+}
+
+TEST(BeaconLikelihood, HomographyMatchesFullProjection) {
+  const CameraModel camera = test::makeCamera(true);
+  const Eigen::Isometry3d base_to_camera = test::makeBaseToCamera();
+  const RunwayModel runway = test::makeRunway();
+  BeaconLikelihood likelihood;
+  likelihood.setBeacons(runway.beacons);
+  const test::TruthPose pose = test::approachPose(3.0);
+  likelihood.prepare(camera, base_to_camera, pose.roll, pose.pitch);
+  std::vector<Eigen::Vector2d> ideal;
+  std::vector<bool> visible;
+  likelihood.project(pose.position, pose.yaw, &ideal, &visible);
+  Eigen::Isometry3d runway_base = Eigen::Isometry3d::Identity();
+  runway_base.linear() = pose.rotation();
+  runway_base.translation() = pose.position;
+  const Eigen::Isometry3d runway_to_camera = (runway_base * base_to_camera).inverse();
+  int seen = 0;
+  for (size_t b = 0; b < runway.beacons.size(); ++b) {
+    const Eigen::Vector3d pc = runway_to_camera * Eigen::Vector3d(runway.beacons[b].x(), runway.beacons[b].y(), 0.0);
+    ASSERT_GT(pc.z(), 0.0);
+    const Eigen::Vector2d expected_ideal = (camera.K() * (pc / pc.z())).head<2>();
+    EXPECT_NEAR(ideal[b].x(), expected_ideal.x(), 1e-6);
+    EXPECT_NEAR(ideal[b].y(), expected_ideal.y(), 1e-6);
+    const Eigen::Vector2d raw = camera.projectToPixel(pc);
+    const bool inside = raw.x() >= 2 && raw.y() >= 2 && raw.x() < camera.width() - 2 && raw.y() < camera.height() - 2;
+    if (inside) {
+      EXPECT_TRUE(visible[b]);
+    }
+    seen += visible[b];
+  }
+  EXPECT_GE(seen, 10);
+}

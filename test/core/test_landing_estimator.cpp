@@ -1,0 +1,163 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "beacon_landing/core/landing_estimator.hpp"
+#include "synthetic_scene.hpp"
+
+using namespace beacon_landing;
+
+namespace {
+
+constexpr double kStartDistance = 600.0;
+
+EstimatorConfig makeConfig(const test::TruthPose& start, const Eigen::Vector4d& prior_error) {
+  EstimatorConfig c;
+  c.runway = test::makeRunway();
+  c.prior.x = start.position.x() + prior_error(0);
+  c.prior.y = start.position.y() + prior_error(1);
+  c.prior.z = start.position.z() + prior_error(2);
+  c.prior.yaw_rad = start.yaw + prior_error(3);
+  c.prior.sigma_xy = 100.0;
+  c.prior.sigma_z = 10.0;
+  c.prior.sigma_yaw_rad = degToRad(5.0);
+  return c;
+}
+
+/*! Feeds the estimator a synthetic approach and records the position error per frame. */
+struct ApproachRun {
+  std::vector<double> stamps, position_errors, yaw_errors, sigmas;
+  std::vector<EstimatorState> states;
+};
+
+ApproachRun flyApproach(LandingEstimator* estimator, const CameraModel& camera, double duration,
+                        double yaw_bias = degToRad(4.0), double blackout_from = -1.0, double blackout_to = -1.0) {
+  const Eigen::Isometry3d base_to_camera = test::makeBaseToCamera();
+  estimator->setCamera(camera, base_to_camera);
+  const RunwayModel runway = estimator->config().runway;
+  const Eigen::Matrix3d enu_from_runway = enuToRunwayRotation(runway.azimuth_rad).transpose();
+  std::mt19937 rng(11);
+  ApproachRun run;
+  const double t0 = 100.0;
+  int imu_tick = 0;
+  for (double t = 0.0; t < duration; t += 0.04) {
+    // IMU at 100 Hz up to the frame, with a constant heading bias the filter must not inherit.
+    for (; imu_tick * 0.01 <= t + 1e-9; ++imu_tick) {
+      const test::TruthPose p = test::approachPose(imu_tick * 0.01, kStartDistance);
+      ImuSample s;
+      s.stamp = t0 + imu_tick * 0.01;
+      s.orientation_enu_base = Eigen::Quaterniond(
+          enu_from_runway * rotationFromYawPitchRoll(p.yaw + yaw_bias, p.pitch, p.roll));
+      estimator->addImu(s);
+    }
+    const test::TruthPose truth = test::approachPose(t, kStartDistance);
+    RangeSample range;
+    range.stamp = t0 + t;
+    range.base_to_sensor.linear() = Eigen::AngleAxisd(degToRad(90.0), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Vector3d axis = truth.rotation() * range.base_to_sensor.linear() * Eigen::Vector3d::UnitX();
+    range.range = truth.position.z() / -axis.z();
+    estimator->addRange(range);
+
+    const bool dark = t >= blackout_from && t < blackout_to;
+    cv::Mat image = dark ? cv::Mat(camera.height(), camera.width(), CV_8UC1, cv::Scalar(20))
+                         : test::renderDots(camera, base_to_camera, runway, truth, &rng);
+    GreyImageView view{image.data, image.cols, image.rows, image.step, 8, t0 + t};
+    FrameResult result;
+    EXPECT_EQ(estimator->processImage(view, &result), InputVerdict::kAccepted);
+    run.stamps.push_back(t);
+    run.position_errors.push_back((result.pose.position - truth.position).norm());
+    const double yaw = yawPitchRollFromRotation(result.pose.orientation.toRotationMatrix()).yaw;
+    run.yaw_errors.push_back(std::abs(wrapAngle(yaw - truth.yaw)));
+    run.sigmas.push_back(std::sqrt(result.pose.covariance.topLeftCorner<3, 3>().trace()));
+    run.states.push_back(result.state);
+    if (std::getenv("BEACON_LANDING_TEST_VERBOSE")) {
+      std::printf("t=%.2f err=%.2f yaw=%.3f sigma=%.2f state=%s ess=%.0f vis=%d match=%d\n", t,
+                  run.position_errors.back(), radToDeg(run.yaw_errors.back()), run.sigmas.back(),
+                  toString(result.state), result.effective_sample_size, result.visible_beacons,
+                  result.matched_beacons);
+    }
+  }
+  return run;
+}
+
+}  // namespace
+
+TEST(LandingEstimator, ConvergesFromTheInsPriorAndTracksToTouchdown) {
+  const test::TruthPose start = test::approachPose(0.0, kStartDistance);
+  LandingEstimator estimator(makeConfig(start, Eigen::Vector4d(70.0, -50.0, 6.0, degToRad(3.0))));
+  const ApproachRun run = flyApproach(&estimator, test::makeCamera(true), 23.0);
+  double worst_after_5s = 0.0, worst_last_2s = 0.0, worst_yaw_last_2s = 0.0;
+  for (size_t i = 0; i < run.stamps.size(); ++i) {
+    if (run.stamps[i] > 5.0) worst_after_5s = std::max(worst_after_5s, run.position_errors[i]);
+    if (run.stamps[i] > 21.0) {
+      worst_last_2s = std::max(worst_last_2s, run.position_errors[i]);
+      worst_yaw_last_2s = std::max(worst_yaw_last_2s, run.yaw_errors[i]);
+      EXPECT_EQ(run.states[i], EstimatorState::kTracking);
+    }
+  }
+  EXPECT_LT(run.position_errors.front(), 200.0);
+  EXPECT_LT(worst_after_5s, 5.0);
+  EXPECT_LT(worst_last_2s, 0.5);
+  EXPECT_LT(radToDeg(worst_yaw_last_2s), 0.5);
+}
+
+TEST(LandingEstimator, DeclaresLostInABlackoutAndRecovers) {
+  const test::TruthPose start = test::approachPose(0.0, kStartDistance);
+  LandingEstimator estimator(makeConfig(start, Eigen::Vector4d(20.0, 10.0, 2.0, degToRad(1.0))));
+  const ApproachRun run = flyApproach(&estimator, test::makeCamera(false), 16.0, degToRad(2.0), 8.0, 10.5);
+  bool lost_in_blackout = false, tracking_after = false;
+  double sigma_before = 0.0, sigma_late_blackout = 0.0;
+  for (size_t i = 0; i < run.stamps.size(); ++i) {
+    const double t = run.stamps[i];
+    if (t > 7.5 && t < 8.0) sigma_before = run.sigmas[i];
+    if (t > 10.0 && t < 10.5) {
+      lost_in_blackout |= run.states[i] == EstimatorState::kLost;
+      sigma_late_blackout = run.sigmas[i];
+    }
+    if (t > 13.5) {
+      tracking_after |= run.states[i] == EstimatorState::kTracking;
+      EXPECT_LT(run.position_errors[i], 2.0) << "at t = " << t;
+    }
+  }
+  EXPECT_TRUE(lost_in_blackout);
+  EXPECT_TRUE(tracking_after);
+  EXPECT_GT(sigma_late_blackout, sigma_before) << "coasting must grow the covariance";
+}
+
+TEST(LandingEstimator, RejectsFramesItCannotUse) {
+  const test::TruthPose start = test::approachPose(0.0, kStartDistance);
+  LandingEstimator estimator(makeConfig(start, Eigen::Vector4d::Zero()));
+  cv::Mat image(512, 640, CV_8UC1, cv::Scalar(0));
+  GreyImageView view{image.data, image.cols, image.rows, image.step, 8, 10.0};
+  FrameResult result;
+  EXPECT_EQ(estimator.processImage(view, &result), InputVerdict::kNoCamera);
+  estimator.setCamera(test::makeCamera(false), test::makeBaseToCamera());
+  EXPECT_EQ(estimator.processImage(view, &result), InputVerdict::kNoImu);
+  ImuSample imu;
+  imu.stamp = 10.0;
+  EXPECT_EQ(estimator.addImu(imu), InputVerdict::kAccepted);
+  EXPECT_EQ(estimator.addImu(imu), InputVerdict::kStale);
+  EXPECT_EQ(estimator.processImage(view, &result), InputVerdict::kAccepted);
+  EXPECT_EQ(estimator.processImage(view, &result), InputVerdict::kStale);
+  GreyImageView small = view;
+  small.width = 320;
+  small.stamp = 10.04;
+  EXPECT_EQ(estimator.processImage(small, &result), InputVerdict::kBadImage);
+}
+
+TEST(EstimatorConfig, ValidateNamesTheBadParameter) {
+  EstimatorConfig c;
+  std::string error;
+  EXPECT_FALSE(c.validate(&error));  // no beacons
+  EXPECT_NE(error.find("runway/beacons"), std::string::npos);
+  c.runway = test::makeRunway();
+  EXPECT_TRUE(c.validate(&error)) << error;
+  c.filter.particle_count = -5;
+  EXPECT_FALSE(c.validate(&error));
+  EXPECT_NE(error.find("filter/particle_count"), std::string::npos);
+  c.filter.particle_count = 2000;
+  c.filter.robust_p_px = std::nan("");
+  EXPECT_FALSE(c.validate(&error));
+  EXPECT_NE(error.find("filter/robust_p_px"), std::string::npos);
+}

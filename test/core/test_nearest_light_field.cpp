@@ -1,0 +1,34 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "beacon_landing/core/nearest_light_field.hpp"
+
+using beacon_landing::NearestLightField;
+
+TEST(NearestLightField, EqualsBruteForceUpToTheCap) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-20.0, 660.0), v(-20.0, 530.0);
+  for (int lights_count : {0, 1, 5, 64}) {
+    std::vector<Eigen::Vector2d> lights;
+    for (int i = 0; i < lights_count; ++i) lights.emplace_back(u(rng), v(rng));
+    NearestLightField field;
+    const double cap = 40.0;
+    field.build(lights, -10.0, -10.0, 660.0, 530.0, cap);
+    std::uniform_real_distribution<double> inside_u(-10.0, 649.99), inside_v(-10.0, 519.99);
+    for (int q = 0; q < 20000; ++q) {
+      const double qu = inside_u(rng), qv = inside_v(rng);
+      double best = cap;
+      for (const auto& p : lights) best = std::min(best, (p - Eigen::Vector2d(qu, qv)).norm());
+      ASSERT_NEAR(field.distance(qu, qv), best, 1e-9) << lights_count << " lights at " << qu << "," << qv;
+    }
+  }
+}
+
+TEST(NearestLightField, OutsideTheRectangleIsTheCap) {
+  NearestLightField field;
+  field.build({Eigen::Vector2d(5.0, 5.0)}, 0.0, 0.0, 100.0, 100.0, 30.0);
+  EXPECT_DOUBLE_EQ(field.distance(-1.0, 5.0), 30.0);
+  EXPECT_DOUBLE_EQ(field.distance(5.0, 100.5), 30.0);
+  EXPECT_NEAR(field.distance(8.0, 9.0), 5.0, 1e-12);
+}
