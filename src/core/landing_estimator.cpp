@@ -10,6 +10,7 @@
 #include "beacon_landing/core/motion_model.hpp"
 #include "beacon_landing/core/nearest_light_field.hpp"
 #include "beacon_landing/core/particle_set.hpp"
+#include "beacon_landing/core/pose_refiner.hpp"
 #include "beacon_landing/core/sensor_likelihoods.hpp"
 
 namespace beacon_landing {
@@ -69,6 +70,8 @@ class LandingEstimator::Impl {
     usable_streak_ = poor_streak_ = 0;
     last_usable_stamp_ = -1.0;
     has_previous_yaw_ = false;
+    roll_correction_ = pitch_correction_ = 0.0;
+    refinement_ = RefinementResult();
     const PriorConfig& p = config_.prior;
     seed(Eigen::Vector3d(p.x, p.y, p.z), p.yaw_rad,
          Eigen::Vector4d(p.sigma_xy, p.sigma_xy, p.sigma_z, p.sigma_yaw_rad), false);
@@ -99,6 +102,7 @@ class LandingEstimator::Impl {
     base_to_camera_ = base_to_camera;
     has_camera_ = true;
     detector_.reserve(camera.width(), camera.height());
+    refiner_.setGeometry(camera_, base_to_camera_, config_.runway.beacons);
   }
 
   InputVerdict addImu(const ImuSample& s) { return imu_.add(s) ? InputVerdict::kAccepted : InputVerdict::kStale; }
@@ -137,8 +141,12 @@ class LandingEstimator::Impl {
 
     const Eigen::Matrix3d r_runway_base = enuToRunwayRotation(config_.runway.azimuth_rad) *
                                           attitude.orientation_enu_base.toRotationMatrix();
-    const YawPitchRoll imu_ypr = yawPitchRollFromRotation(r_runway_base);
-    const double yaw_change = has_previous_yaw_ && imu_fresh ? wrapAngle(imu_ypr.yaw - previous_imu_yaw_) : 0.0;
+    YawPitchRoll imu_ypr = yawPitchRollFromRotation(r_runway_base);
+    const double imu_yaw = imu_ypr.yaw;
+    // The IMU's roll and pitch, corrected by what the refinement has learnt of their error.
+    imu_ypr.roll += roll_correction_;
+    imu_ypr.pitch += pitch_correction_;
+    const double yaw_change = has_previous_yaw_ && imu_fresh ? wrapAngle(imu_yaw - previous_imu_yaw_) : 0.0;
     const double dt = last_frame_stamp_ >= 0.0 ? image.stamp - last_frame_stamp_ : 0.0;
 
     // Detection, in ideal pixels, and the nearest-light field over the ideal image.
@@ -177,13 +185,14 @@ class LandingEstimator::Impl {
     moments_ = particles_.moments();
     const BeaconMatch match = beacons_.match(light_field_, moments_.position, moments_.yaw, config_.filter.match_radius_px);
     updateLifecycle(image.stamp, match, imu_timed_out);
+    refine(image.stamp, imu_ypr, attitude.roll_pitch_variance, match);
 
     if (ess < config_.filter.resample_ess_ratio * particles_.size()) {
       particles_.resampleSystematic(&rng_);
       motion_.roughen(moments_, &particles_, &rng_);
     }
 
-    previous_imu_yaw_ = imu_ypr.yaw;
+    previous_imu_yaw_ = imu_yaw;
     has_previous_yaw_ = true;
     last_attitude_ = attitude;
     last_frame_stamp_ = image.stamp;
@@ -209,6 +218,35 @@ class LandingEstimator::Impl {
       heading_.accumulate(heading, &particles_);
       last_magnetic_stamp_ = magnetic_.stamp;
     }
+  }
+
+  /*! Polishes the estimate on the associated beacons and learns the IMU's attitude error. */
+  void refine(double stamp, const YawPitchRoll& attitude, double roll_pitch_variance, const BeaconMatch& match) {
+    const FilterConfig& f = config_.filter;
+    refinement_ = RefinementResult();
+    if (!f.refine || state_ != EstimatorState::kTracking || match.matched < f.min_matched_beacons) return;
+    PoseVector prior;
+    prior << moments_.position, moments_.yaw, attitude.pitch, attitude.roll;
+    PoseMatrix covariance = PoseMatrix::Zero();
+    covariance.topLeftCorner<4, 4>() = f.refine_prior_inflation * moments_.pose_covariance;
+    const double attitude_variance = std::pow(degToRad(f.attitude_sigma_deg), 2) + roll_pitch_variance;
+    covariance(4, 4) = covariance(5, 5) = attitude_variance;
+    covariance.diagonal().array() += 1e-8;  // a collapsed cloud must not make the prior singular
+    const bool fresh_range = has_range_ && std::abs(stamp - range_.stamp) <= f.altimeter_max_age_s;
+    PoseRefiner::Options options;
+    options.association_radius_px = f.match_radius_px;
+    options.centroid_sigma_px = f.centroid_sigma_px;
+    options.min_associated = f.min_matched_beacons;
+    refinement_ = refiner_.refine(prior, covariance, light_field_, ideal_lights_, fresh_range ? &range_ : nullptr,
+                                  f.altimeter_sigma_m, options);
+    if (!refinement_.converged) return;
+    // The correction is the refined attitude minus the IMU's raw one, low-passed: per frame it is
+    // noisy, its slow part is the IMU's error.
+    const double max_correction = 3.0 * degToRad(f.attitude_sigma_deg);
+    roll_correction_ = std::clamp(roll_correction_ + f.attitude_bias_gain * (refinement_.pose(5) - attitude.roll),
+                                  -max_correction, max_correction);
+    pitch_correction_ = std::clamp(pitch_correction_ + f.attitude_bias_gain * (refinement_.pose(4) - attitude.pitch),
+                                   -max_correction, max_correction);
   }
 
   void updateLifecycle(double stamp, const BeaconMatch& match, bool imu_timed_out) {
@@ -262,23 +300,34 @@ class LandingEstimator::Impl {
                   const BeaconMatch& match, FrameResult* r) const {
     r->stamp = stamp;
     r->state = state_;
-    r->pose.position = moments_.position;
-    r->pose.orientation = Eigen::Quaterniond(rotationFromYawPitchRoll(moments_.yaw, attitude.pitch, attitude.roll));
-    Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
-    const Eigen::Matrix4d& c4 = moments_.pose_covariance;  // x y z yaw
-    cov.topLeftCorner<3, 3>() = c4.topLeftCorner<3, 3>();
-    cov.block<3, 1>(0, 5) = c4.block<3, 1>(0, 3);
-    cov.block<1, 3>(5, 0) = c4.block<1, 3>(3, 0);
-    cov(5, 5) = c4(3, 3);
-    cov(3, 3) = cov(4, 4) = roll_pitch_variance;
-    r->pose.covariance = cov;
+    Eigen::Matrix<double, 6, 6>& cov = r->pose.covariance;
+    cov.setZero();
+    if (refinement_.converged) {
+      const PoseVector& p = refinement_.pose;
+      r->pose.position = p.head<3>();
+      r->pose.orientation = Eigen::Quaterniond(rotationFromYawPitchRoll(p(3), p(4), p(5)));
+      // PoseVector order (x y z yaw pitch roll) -> ROS order (x y z roll pitch yaw).
+      const int ros_index[6] = {0, 1, 2, 5, 4, 3};
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j) cov(ros_index[i], ros_index[j]) = refinement_.covariance(i, j);
+    } else {
+      r->pose.position = moments_.position;
+      r->pose.orientation =
+          Eigen::Quaterniond(rotationFromYawPitchRoll(moments_.yaw, attitude.pitch, attitude.roll));
+      const Eigen::Matrix4d& c4 = moments_.pose_covariance;  // x y z yaw
+      cov.topLeftCorner<3, 3>() = c4.topLeftCorner<3, 3>();
+      cov.block<3, 1>(0, 5) = c4.block<3, 1>(0, 3);
+      cov.block<1, 3>(5, 0) = c4.block<1, 3>(3, 0);
+      cov(5, 5) = c4(3, 3);
+      cov(3, 3) = cov(4, 4) = roll_pitch_variance;
+    }
     r->velocity_runway = moments_.velocity;
     r->velocity_covariance = moments_.velocity_covariance;
     r->effective_sample_size = ess;
     r->visible_beacons = match.visible;
     r->matched_beacons = match.matched;
     r->mean_match_distance_px = match.mean_matched_distance_px;
-    r->distance_to_landing_point_m = moments_.position.head<2>().norm();
+    r->distance_to_landing_point_m = r->pose.position.head<2>().norm();
     r->reseeded = reseeded_;
   }
 
@@ -314,6 +363,9 @@ class LandingEstimator::Impl {
 
   std::vector<Detection> detections_;
   std::vector<Eigen::Vector2d> ideal_lights_;
+  PoseRefiner refiner_;
+  RefinementResult refinement_;
+  double roll_correction_ = 0.0, pitch_correction_ = 0.0;
   RangeSample range_;
   MagneticSample magnetic_;
   bool has_range_ = false, has_magnetic_ = false;

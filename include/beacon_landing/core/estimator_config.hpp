@@ -58,6 +58,11 @@ struct FilterConfig {
   int reseed_frames = 10;             // filter/reseed_frames: poor frames in a row with beacons before re-seeding
   double lost_spread_growth = 2.0;    // filter/lost_spread_growth: re-seed spread, multiple of the last sigma
   double imu_timeout_s = 1.0;         // filter/imu_timeout_s: coast without IMU this long, then LOST
+  bool refine = true;                 // filter/refine: Gauss-Newton polish of the estimate, learns the IMU's attitude error
+  double attitude_sigma_deg = 0.5;    // filter/attitude_sigma_deg: IMU roll/pitch error the refinement may correct
+  double attitude_bias_gain = 0.05;   // filter/attitude_bias_gain: per frame, low-pass gain of the attitude correction
+  double centroid_sigma_px = 0.3;     // filter/centroid_sigma_px: detector centroid noise for the refinement
+  double refine_prior_inflation = 4.0;  // filter/refine_prior_inflation: PF covariance scale used as the refinement's prior
   double imu_max_extrapolation_s = 0.1;  // filter/imu_max_extrapolation_s: image ahead of the newest IMU sample
 };
 

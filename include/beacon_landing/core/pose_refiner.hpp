@@ -1,0 +1,65 @@
+#pragma once
+/*! \file pose_refiner.hpp
+ *  Local refinement of the particle filter's estimate: with the beacons associated to their
+ *  nearest lights under the estimate's projection, a few robust Gauss-Newton steps over the full
+ *  6-DoF pose fit the reprojections to sub-pixel level. Unlike the particles, the refinement
+ *  also moves roll and pitch, within the IMU's uncertainty, which is how the estimator learns the
+ *  IMU's slowly varying attitude error (a few tenths of a degree shift the picture by metres at
+ *  long range). Priors on every axis keep it well posed when few beacons are matched.
+ */
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "beacon_landing/core/camera_model.hpp"
+#include "beacon_landing/core/nearest_light_field.hpp"
+#include "beacon_landing/core/sensor_samples.hpp"
+
+namespace beacon_landing {
+
+/*! Pose parameters, order x, y, z, yaw, pitch, roll (runway frame, Z-Y-X attitude). */
+using PoseVector = Eigen::Matrix<double, 6, 1>;
+using PoseMatrix = Eigen::Matrix<double, 6, 6>;
+
+struct RefinementResult {
+  bool converged = false;
+  int associated = 0;            // beacons used
+  PoseVector pose = PoseVector::Zero();
+  PoseMatrix covariance = PoseMatrix::Identity();
+  double rms_residual_px = 0.0;  // of the associated beacons after refinement
+};
+
+class PoseRefiner {
+ public:
+  struct Options {
+    double association_radius_px = 3.0;
+    double huber_px = 1.0;             // residuals beyond this are down-weighted
+    double centroid_sigma_px = 0.3;    // detector centroid noise, for the covariance
+    int min_associated = 4;
+    int iterations = 5;
+  };
+
+  void setGeometry(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera,
+                   const std::vector<Eigen::Vector2d>& beacons);
+
+  /*! Refines \p prior (mean and covariance of the same six parameters) against the lights of
+   *  \p field (ideal pixels, \p lights in the field's order). An altimeter range is optional. */
+  RefinementResult refine(const PoseVector& prior, const PoseMatrix& prior_covariance,
+                          const NearestLightField& field, const std::vector<Eigen::Vector2d>& lights,
+                          const RangeSample* range, double altimeter_sigma_m, const Options& options) const;
+
+ private:
+  /*! Ideal-pixel projection of beacon \p b from \p pose; false when behind the camera. */
+  bool project(const PoseVector& pose, const Eigen::Vector2d& beacon, Eigen::Vector2d* pixel) const;
+  double predictedRange(const PoseVector& pose, const RangeSample& range) const;
+
+  const CameraModel* camera_ = nullptr;
+  Eigen::Isometry3d base_to_camera_ = Eigen::Isometry3d::Identity();
+  std::vector<Eigen::Vector2d> beacons_;
+  // Scratch of refine(), kept so that a frame does not allocate.
+  mutable std::vector<int> association_;
+  mutable std::vector<double> best_distance_;
+  mutable std::vector<int> owner_;
+};
+
+}  // namespace beacon_landing

@@ -1,0 +1,145 @@
+#include "beacon_landing/core/pose_refiner.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "beacon_landing/core/geometry.hpp"
+
+namespace beacon_landing {
+
+namespace {
+constexpr double kMinDepthM = 0.2;
+constexpr int kYaw = 3;
+// Central-difference steps: millimetres and microradians are far below the solution's noise and
+// far above double rounding at runway distances.
+constexpr double kPositionStep = 1e-3;
+constexpr double kAngleStep = 1e-6;
+
+Eigen::Isometry3d bodyPose(const PoseVector& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = rotationFromYawPitchRoll(p(3), p(4), p(5));
+  t.translation() = p.head<3>();
+  return t;
+}
+
+PoseVector difference(const PoseVector& a, const PoseVector& b) {
+  PoseVector d = a - b;
+  d(kYaw) = wrapAngle(d(kYaw));
+  return d;
+}
+}  // namespace
+
+void PoseRefiner::setGeometry(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera,
+                              const std::vector<Eigen::Vector2d>& beacons) {
+  camera_ = &camera;
+  base_to_camera_ = base_to_camera;
+  beacons_ = beacons;
+  association_.assign(beacons.size(), -1);
+}
+
+bool PoseRefiner::project(const PoseVector& pose, const Eigen::Vector2d& beacon, Eigen::Vector2d* pixel) const {
+  const Eigen::Isometry3d runway_to_camera = (bodyPose(pose) * base_to_camera_).inverse();
+  const Eigen::Vector3d pc = runway_to_camera * Eigen::Vector3d(beacon.x(), beacon.y(), 0.0);
+  if (pc.z() < kMinDepthM) return false;
+  *pixel = (camera_->K() * (pc / pc.z())).head<2>();
+  return true;
+}
+
+double PoseRefiner::predictedRange(const PoseVector& pose, const RangeSample& range) const {
+  const Eigen::Isometry3d sensor = bodyPose(pose) * range.base_to_sensor;
+  const Eigen::Vector3d axis = sensor.linear() * Eigen::Vector3d::UnitX();
+  return axis.z() < -1e-3 ? sensor.translation().z() / -axis.z() : 1e9;
+}
+
+RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& prior_covariance,
+                                     const NearestLightField& field, const std::vector<Eigen::Vector2d>& lights,
+                                     const RangeSample* range, double altimeter_sigma_m,
+                                     const Options& options) const {
+  RefinementResult result;
+  result.pose = prior;
+  result.covariance = prior_covariance;
+  if (camera_ == nullptr) return result;
+
+  // Associate each beacon to its nearest light; a light claimed twice goes to the closer beacon.
+  std::fill(association_.begin(), association_.end(), -1);
+  std::vector<double>& best_distance = best_distance_;
+  std::vector<int>& owner = owner_;
+  best_distance.assign(lights.size(), 1e300);
+  owner.assign(lights.size(), -1);
+  for (size_t b = 0; b < beacons_.size(); ++b) {
+    Eigen::Vector2d pixel;
+    if (!project(prior, beacons_[b], &pixel) || !camera_->idealIsInImage(pixel.x(), pixel.y())) continue;
+    int light = -1;
+    const double d = field.nearest(pixel.x(), pixel.y(), &light);
+    if (light < 0 || d > options.association_radius_px || d >= best_distance[light]) continue;
+    if (owner[light] >= 0) association_[owner[light]] = -1;
+    owner[light] = static_cast<int>(b);
+    best_distance[light] = d;
+    association_[b] = light;
+  }
+  for (int a : association_) result.associated += a >= 0;
+  if (result.associated < options.min_associated) return result;
+
+  const PoseMatrix prior_information = prior_covariance.inverse();
+  if (!prior_information.allFinite()) return result;
+  const double pixel_weight = 1.0 / (options.centroid_sigma_px * options.centroid_sigma_px);
+  const double steps[6] = {kPositionStep, kPositionStep, kPositionStep, kAngleStep, kAngleStep, kAngleStep};
+
+  PoseVector x = prior;
+  PoseMatrix information = prior_information;
+  for (int iter = 0; iter < options.iterations; ++iter) {
+    information = prior_information;
+    PoseVector gradient = prior_information * difference(x, prior);
+    double sum_sq = 0.0;
+    for (size_t b = 0; b < beacons_.size(); ++b) {
+      if (association_[b] < 0) continue;
+      Eigen::Vector2d pixel;
+      if (!project(x, beacons_[b], &pixel)) continue;
+      const Eigen::Vector2d r = pixel - lights[static_cast<size_t>(association_[b])];
+      Eigen::Matrix<double, 2, 6> j;
+      for (int k = 0; k < 6; ++k) {
+        PoseVector plus = x, minus = x;
+        plus(k) += steps[k];
+        minus(k) -= steps[k];
+        Eigen::Vector2d p_plus, p_minus;
+        project(plus, beacons_[b], &p_plus);
+        project(minus, beacons_[b], &p_minus);
+        j.col(k) = (p_plus - p_minus) / (2.0 * steps[k]);
+      }
+      const double norm = r.norm();
+      const double huber = norm <= options.huber_px ? 1.0 : options.huber_px / norm;
+      information.noalias() += huber * pixel_weight * j.transpose() * j;
+      gradient.noalias() += huber * pixel_weight * j.transpose() * r;
+      sum_sq += r.squaredNorm();
+    }
+    if (range != nullptr) {
+      const double r = predictedRange(x, *range) - range->range;
+      if (std::abs(r) < 5.0 * altimeter_sigma_m + 1.0) {  // a gross outlier is left out
+        PoseVector j;
+        for (int k = 0; k < 6; ++k) {
+          PoseVector plus = x, minus = x;
+          plus(k) += steps[k];
+          minus(k) -= steps[k];
+          j(k) = (predictedRange(plus, *range) - predictedRange(minus, *range)) / (2.0 * steps[k]);
+        }
+        const double w = 1.0 / (altimeter_sigma_m * altimeter_sigma_m);
+        information.noalias() += w * j * j.transpose();
+        gradient.noalias() += w * j * r;
+      }
+    }
+    const Eigen::LDLT<PoseMatrix> solver(information);
+    if (solver.info() != Eigen::Success) return result;
+    const PoseVector step = -solver.solve(gradient);
+    if (!step.allFinite()) return result;
+    x += step;
+    x(kYaw) = wrapAngle(x(kYaw));
+    result.rms_residual_px = std::sqrt(sum_sq / result.associated);
+    if (step.head<3>().norm() < 1e-4 && step.tail<3>().norm() < 1e-7) break;
+  }
+  result.pose = x;
+  result.covariance = information.inverse();
+  result.converged = result.covariance.allFinite();
+  return result;
+}
+
+}  // namespace beacon_landing
