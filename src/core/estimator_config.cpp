@@ -72,6 +72,7 @@ bool EstimatorConfig::validate(std::string* error) const {
   c.inRange("filter/injection_ratio", filter.injection_ratio, 0.0, 0.5);
   c.inRange("filter/injection_span_m", filter.injection_span_m, 0.0, 10000.0);
   c.inRange("filter/injection_confirm_s", filter.injection_confirm_s, 0.0, 1000.0);
+  c.inRange("filter/hypothesis_ratio", filter.hypothesis_ratio, 0.0, 1.0);
   c.inRange("filter/roughening", filter.roughening, 0.0, 10.0);
   c.inRange("filter/yaw_noise_deg", filter.yaw_noise_deg, 0.0, 90.0);
   c.inRange("filter/position_noise_m", filter.position_noise_m, 0.0, 100.0);
@@ -92,6 +93,8 @@ bool EstimatorConfig::validate(std::string* error) const {
   c.inRange("filter/min_matched_beacons", filter.min_matched_beacons, 1, 1000);
   c.inRange("filter/min_matched_ratio", filter.min_matched_ratio, 0.0, 1.0);
   c.positive("filter/match_radius_px", filter.match_radius_px);
+  c.inRange("filter/mode_radius_m", filter.mode_radius_m, 0.0, 100000.0);
+  c.inRange("filter/min_mode_mass", filter.min_mode_mass, 0.0, 1.0);
   c.inRange("filter/acquire_frames", filter.acquire_frames, 1, 1000);
   c.inRange("filter/reseed_frames", filter.reseed_frames, 1, 10000);
   c.inRange("filter/lost_spread_growth", filter.lost_spread_growth, 1.0, 100.0);

@@ -10,6 +10,7 @@
 #include "beacon_landing/core/motion_model.hpp"
 #include "beacon_landing/core/nearest_light_field.hpp"
 #include "beacon_landing/core/particle_set.hpp"
+#include "beacon_landing/core/pose_hypotheses.hpp"
 #include "beacon_landing/core/pose_refiner.hpp"
 #include "beacon_landing/core/sensor_likelihoods.hpp"
 
@@ -42,6 +43,14 @@ constexpr double kLostNoiseScale = 2.0;
 constexpr double kReseedMinSigmaXyM = 5.0;
 constexpr double kReseedMinSigmaZM = 2.0;
 constexpr double kReseedMinSigmaYawRad = degToRad(1.0);
+// Spread of the particles placed on a two-light hypothesis: its pixel noise at a few hundred
+// metres, so that the likelihood, not the draw, picks the exact pose.
+constexpr double kHypothesisSigmaXyM = 1.0;
+// Strongest lights paired for hypotheses, and hypotheses kept: 12 lights give 66 pairs.
+constexpr int kHypothesisLights = 12;
+constexpr int kHypothesisCount = 24;
+constexpr double kHypothesisSigmaZM = 0.3;
+constexpr double kHypothesisSigmaYawRad = degToRad(0.2);
 }  // namespace
 
 class LandingEstimator::Impl {
@@ -87,7 +96,8 @@ class LandingEstimator::Impl {
       particles_.z[i] = position.z() + sigma(2) * rng_.gaussian();
       particles_.yaw[i] = wrapAngle(yaw + sigma(3) * rng_.gaussian());
       if (!keep_motion) {
-        particles_.track[i] = wrapAngle(yaw + degToRad(f.initial_track_sigma_deg) * rng_.gaussian());
+        // The track starts near each particle's own heading: the crab angle is what is unknown.
+        particles_.track[i] = wrapAngle(particles_.yaw[i] + degToRad(f.initial_track_sigma_deg) * rng_.gaussian());
         particles_.climb[i] = degToRad(f.initial_climb_deg + f.initial_climb_sigma_deg * rng_.gaussian());
         particles_.speed[i] = std::max(0.0, f.initial_speed_mps + f.initial_speed_sigma_mps * rng_.gaussian());
       }
@@ -103,6 +113,7 @@ class LandingEstimator::Impl {
     has_camera_ = true;
     detector_.reserve(camera.width(), camera.height());
     refiner_.setGeometry(camera_, base_to_camera_, config_.runway.beacons);
+    hypotheses_.setGeometry(camera_, base_to_camera_, config_.runway.beacons);
   }
 
   InputVerdict addImu(const ImuSample& s) { return imu_.add(s) ? InputVerdict::kAccepted : InputVerdict::kStale; }
@@ -164,15 +175,14 @@ class LandingEstimator::Impl {
       motion_.injectAlongRunway(&particles_, &rng_);
 
     beacons_.prepare(camera_, base_to_camera_, imu_ypr.roll, imu_ypr.pitch);
-    if (!imu_timed_out) {
-      LikelihoodParameters lp;
-      lp.p_px = state_ == EstimatorState::kTracking ? config_.filter.robust_p_px : config_.filter.acquisition_p_px;
-      lp.q = config_.filter.robust_q;
-      lp.gain = config_.filter.likelihood_gain;
-      lp.match_radius_px = config_.filter.match_radius_px;
-      lp.unexplained_light_cost = config_.filter.unexplained_light_cost;
-      beacons_.accumulate(light_field_, lp, &particles_);
-    }
+    LikelihoodParameters lp;
+    lp.p_px = state_ == EstimatorState::kTracking ? config_.filter.robust_p_px : config_.filter.acquisition_p_px;
+    lp.q = config_.filter.robust_q;
+    lp.gain = config_.filter.likelihood_gain;
+    lp.match_radius_px = config_.filter.match_radius_px;
+    lp.unexplained_light_cost = config_.filter.unexplained_light_cost;
+    if (state_ != EstimatorState::kTracking && !imu_timed_out) proposeFromLights(imu_ypr, lp);
+    if (!imu_timed_out) beacons_.accumulate(light_field_, lp, &particles_);
     weighAuxiliarySensors(image.stamp, imu_ypr);
 
     // While acquiring, temper the update so that competing modes (a beacon row shifted by one
@@ -182,7 +192,7 @@ class LandingEstimator::Impl {
             ? 1.0
             : particles_.temperatureForEss(config_.filter.acquisition_min_ess_ratio * particles_.size());
     const double ess = particles_.normalize(temperature);
-    moments_ = particles_.moments();
+    moments_ = particles_.moments(config_.filter.mode_radius_m);
     const BeaconMatch match = beacons_.match(light_field_, moments_.position, moments_.yaw, config_.filter.match_radius_px);
     updateLifecycle(image.stamp, match, imu_timed_out);
     refine(image.stamp, imu_ypr, attitude.roll_pitch_variance, match);
@@ -201,6 +211,35 @@ class LandingEstimator::Impl {
     result->processing_time_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return InputVerdict::kAccepted;
+  }
+
+  /*! Acquisition: moves a share of the particles onto poses that two of this frame's lights
+   *  imply, within a few sigmas of the cloud (see pose_hypotheses.hpp). */
+  void proposeFromLights(const YawPitchRoll& attitude, const LikelihoodParameters& lp) {
+    const FilterConfig& f = config_.filter;
+    if (ideal_lights_.size() < 2 || !(f.hypothesis_ratio > 0.0)) return;
+    const CloudMoments cloud = particles_.moments();
+    const Eigen::Matrix4d& c = cloud.pose_covariance;
+    HypothesisGate gate;
+    gate.center = cloud.position;
+    gate.yaw = cloud.yaw;
+    gate.radius_xy_m = 3.0 * std::sqrt(c(0, 0) + c(1, 1)) + 20.0;
+    gate.radius_z_m = 3.0 * std::sqrt(c(2, 2)) + 5.0;
+    gate.radius_yaw_rad = 3.0 * std::sqrt(c(3, 3)) + degToRad(2.0);
+    hypotheses_.generate(ideal_lights_, attitude.roll, attitude.pitch, gate, beacons_, light_field_, lp,
+                         &hypothesis_list_);
+    if (hypothesis_list_.empty()) return;
+    const int n = particles_.size();
+    const int count = static_cast<int>(f.hypothesis_ratio * n);
+    for (int k = 0; k < count; ++k) {
+      const PoseHypothesis& h = hypothesis_list_[static_cast<size_t>(k) % hypothesis_list_.size()];
+      const int i = std::min(n - 1, static_cast<int>(rng_.uniform() * n));
+      particles_.x[i] = h.position.x() + kHypothesisSigmaXyM * rng_.gaussian();
+      particles_.y[i] = h.position.y() + kHypothesisSigmaXyM * rng_.gaussian();
+      particles_.z[i] = h.position.z() + kHypothesisSigmaZM * rng_.gaussian();
+      particles_.yaw[i] = wrapAngle(h.yaw + kHypothesisSigmaYawRad * rng_.gaussian());
+      particles_.track[i] = wrapAngle(particles_.yaw[i] + degToRad(f.initial_track_sigma_deg) * rng_.gaussian());
+    }
   }
 
   void weighAuxiliarySensors(double stamp, const YawPitchRoll& attitude) {
@@ -252,8 +291,9 @@ class LandingEstimator::Impl {
   void updateLifecycle(double stamp, const BeaconMatch& match, bool imu_timed_out) {
     const FilterConfig& f = config_.filter;
     reseeded_ = false;
+    // A frame is usable when the estimate explains it and the cloud agrees on one place.
     const bool usable = !imu_timed_out && match.matched >= f.min_matched_beacons &&
-                        match.matched >= f.min_matched_ratio * match.visible;
+                        match.matched >= f.min_matched_ratio * match.visible && moments_.mode_mass >= f.min_mode_mass;
     usable_streak_ = usable ? usable_streak_ + 1 : 0;
     if (usable) last_usable_stamp_ = stamp;
     const bool lights_present = static_cast<int>(detections_.size()) >= f.min_matched_beacons;
@@ -363,6 +403,8 @@ class LandingEstimator::Impl {
 
   std::vector<Detection> detections_;
   std::vector<Eigen::Vector2d> ideal_lights_;
+  PoseHypothesisGenerator hypotheses_{kHypothesisLights, kHypothesisCount};
+  std::vector<PoseHypothesis> hypothesis_list_;
   PoseRefiner refiner_;
   RefinementResult refinement_;
   double roll_correction_ = 0.0, pitch_correction_ = 0.0;

@@ -96,31 +96,50 @@ double circularMean(const std::vector<double>& angle, const std::vector<double>&
 }
 }  // namespace
 
-CloudMoments ParticleSet::moments() const {
+CloudMoments ParticleSet::moments(double mode_radius_m) const {
   CloudMoments m;
   const int n = size();
   if (n == 0) return m;
-  m.yaw = circularMean(yaw, weight);
+  // w: the weights the moments are taken under, renormalised over the mode.
+  std::vector<double>& w = candidate_weight_;
+  w.assign(weight.begin(), weight.end());
+  if (mode_radius_m > 0.0) {
+    const int best = bestIndex();
+    const double r2 = mode_radius_m * mode_radius_m;
+    double mass = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double dx = x[i] - x[best], dy = y[i] - y[best];
+      if (dx * dx + dy * dy > r2) w[i] = 0.0;
+      mass += w[i];
+    }
+    m.mode_mass = mass;
+    if (mass > 0.0) {
+      for (double& v : w) v /= mass;
+    }
+  }
+  m.yaw = circularMean(yaw, w);
   for (int i = 0; i < n; ++i) {
+    if (w[i] == 0.0) continue;
     const double cc = std::cos(climb[i]);
     const Eigen::Vector3d v(speed[i] * cc * std::cos(track[i]), speed[i] * cc * std::sin(track[i]),
                             speed[i] * std::sin(climb[i]));
-    m.position += weight[i] * Eigen::Vector3d(x[i], y[i], z[i]);
-    m.velocity += weight[i] * v;
+    m.position += w[i] * Eigen::Vector3d(x[i], y[i], z[i]);
+    m.velocity += w[i] * v;
   }
   Eigen::Matrix4d pose_cov = Eigen::Matrix4d::Zero();
   Eigen::Matrix3d vel_cov = Eigen::Matrix3d::Zero();
   for (int i = 0; i < n; ++i) {
+    if (w[i] == 0.0) continue;
     // Yaw deviations are taken on the circle so a cloud straddling +-pi is not torn apart.
     const Eigen::Vector4d d(x[i] - m.position.x(), y[i] - m.position.y(), z[i] - m.position.z(),
                             std::remainder(yaw[i] - m.yaw, 2.0 * 3.14159265358979323846));
-    pose_cov.noalias() += weight[i] * d * d.transpose();
+    pose_cov.noalias() += w[i] * d * d.transpose();
     const double cc = std::cos(climb[i]);
     const Eigen::Vector3d dv =
         Eigen::Vector3d(speed[i] * cc * std::cos(track[i]), speed[i] * cc * std::sin(track[i]),
                         speed[i] * std::sin(climb[i])) -
         m.velocity;
-    vel_cov.noalias() += weight[i] * dv * dv.transpose();
+    vel_cov.noalias() += w[i] * dv * dv.transpose();
   }
   m.pose_covariance = pose_cov;
   m.velocity_covariance = vel_cov;

@@ -34,6 +34,7 @@ struct FilterConfig {
   double injection_ratio = 0.01;      // filter/injection_ratio: fraction of particles probing along the runway per frame
   double injection_span_m = 150.0;    // filter/injection_span_m: half-width of those probes' jumps
   double injection_confirm_s = 3.0;   // filter/injection_confirm_s: probing goes on this long into TRACKING
+  double hypothesis_ratio = 0.2;      // filter/hypothesis_ratio: share of particles placed on two-light pose hypotheses while acquiring
   double roughening = 0.5;            // filter/roughening: jitter after resampling, fraction of spread * N^(-1/7)
   double yaw_noise_deg = 0.2;         // filter/yaw_noise_deg: per sqrt(second), added to the IMU yaw change
   double position_noise_m = 0.3;     // filter/position_noise_m: per sqrt(second)
@@ -54,6 +55,8 @@ struct FilterConfig {
   int min_matched_beacons = 3;        // filter/min_matched_beacons: fewer matched -> frame not usable
   double min_matched_ratio = 0.5;     // filter/min_matched_ratio: of visible beacons, to call a frame usable
   double match_radius_px = 3.0;       // filter/match_radius_px: a beacon within this of a light is matched
+  double mode_radius_m = 40.0;        // filter/mode_radius_m: the estimate is the mean of the particles this close to the best
+  double min_mode_mass = 0.8;         // filter/min_mode_mass: weight the mode must hold for a frame to be usable
   int acquire_frames = 5;             // filter/acquire_frames: usable frames in a row to declare TRACKING
   int reseed_frames = 10;             // filter/reseed_frames: poor frames in a row with beacons before re-seeding
   double lost_spread_growth = 2.0;    // filter/lost_spread_growth: re-seed spread, multiple of the last sigma

@@ -20,6 +20,8 @@ struct CloudMoments {
   /*! Covariance of (x, y, z, yaw). */
   Eigen::Matrix4d pose_covariance = Eigen::Matrix4d::Identity();
   Eigen::Matrix3d velocity_covariance = Eigen::Matrix3d::Identity();
+  /*! Weight of the particles the moments were taken over (1 for the whole cloud). */
+  double mode_mass = 1.0;
 };
 
 class ParticleSet {
@@ -37,8 +39,10 @@ class ParticleSet {
   double temperatureForEss(double min_ess) const;
   /*! Systematic (low-variance) resampling; weights become uniform. */
   void resampleSystematic(FastRandom* rng);
-  /*! Moments under the current normalised weights. */
-  CloudMoments moments() const;
+  /*! Moments under the current normalised weights. With \p mode_radius_m > 0, only over the
+   *  particles horizontally within that radius of the heaviest one: the mean of a cloud split
+   *  between a beacon row and its alias one spacing away lies in neither. */
+  CloudMoments moments(double mode_radius_m = 0.0) const;
   /*! Index of the largest weight. */
   int bestIndex() const;
 
