@@ -14,7 +14,7 @@ uint32 visible_beacons            # beacons the estimate projects inside the ima
 uint32 matched_beacons            # of those, with a detection within the match radius
 float32 mean_match_distance_px    # mean distance of matched beacons to their nearest detection
 float32 processing_time_ms        # time spent in the estimator core for this frame
-float32 latency_ms                # image stamp to pose publication
+float32 latency_ms                # image callback entry to pose publication, measured in the node
 float32 distance_to_landing_point_m   # horizontal distance of the base frame to the runway origin
 float32 position_sigma_m          # sqrt of the trace of the position covariance
 float32 yaw_sigma_deg

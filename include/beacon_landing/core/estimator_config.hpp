@@ -72,7 +72,7 @@ struct FilterConfig {
 /*! The INS prior: where the approach starts, in the runway frame. */
 struct PriorConfig {
   double x = -1000.0, y = 0.0, z = 52.0, yaw_rad = 0.0;  // initial_pose/{x,y,z,yaw_deg}
-  double sigma_xy = 100.0, sigma_z = 10.0, sigma_yaw_rad = 0.087;  // initial_sigma/{xy,z,yaw_deg}
+  double sigma_xy = 100.0, sigma_z = 10.0, sigma_yaw_rad = 5.0 * 3.14159265358979323846 / 180.0;  // initial_sigma/{xy,z,yaw_deg}
 };
 
 struct EstimatorConfig {

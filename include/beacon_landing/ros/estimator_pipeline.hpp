@@ -3,7 +3,8 @@
  *  ROS messages in, core estimator out: validates every message, resolves extrinsics through a
  *  tf2::BufferCore, converts to the core's samples and drives LandingEstimator. It owns no node
  *  handle, so the nodelet (live tf listener) and the offline bag tool (BufferCore filled from the
- *  bag's /tf and /tf_static) run exactly the same code.
+ *  bag's /tf and /tf_static) run exactly the same code. Nothing throws out of it: every problem
+ *  becomes a counted rejection passed to the RejectionHandler.
  */
 
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
@@ -21,26 +22,18 @@
 #include <string>
 
 #include "beacon_landing/core/landing_estimator.hpp"
+#include "beacon_landing/params/pipeline_options.hpp"
 
 namespace beacon_landing {
 
-struct PipelineOptions {
-  std::string runway_frame = "runway";
-  std::string base_frame = "base_link";
-  /*! Used when tf has no base -> camera transform (after camera_tf_wait_s). */
-  bool has_camera_fallback = false;
-  Eigen::Isometry3d camera_fallback = Eigen::Isometry3d::Identity();
-  double camera_tf_wait_s = 2.0;
-  /*! Images further than this ahead of the newest IMU sample are rejected. */
-  double max_future_s = 0.5;
-  /*! A stamp this far behind the last one is a time jump (bag loop): the estimator resets. */
-  double time_jump_s = 1.0;
-};
-
-/*! Why a message was rejected, as counted in diagnostics. */
+/*! Why messages were not used, as counted in diagnostics. Keys are "input: reason" with a fixed
+ *  wording per case (values go to the log only), so the maps stay small. */
 struct RejectionCounters {
-  std::map<std::string, unsigned long> by_reason;  // "imu: NaN in orientation" -> count
+  std::map<std::string, unsigned long> by_reason;  // "imu: non-finite value" -> count
   unsigned long total = 0;
+  /*! Readings that carry no measurement by definition (REP-117 +inf, out of range): counted
+   *  here, never reported as errors. */
+  std::map<std::string, unsigned long> ignored_by_reason;
 };
 
 class EstimatorPipeline {
@@ -52,14 +45,21 @@ class EstimatorPipeline {
   EstimatorPipeline(const EstimatorConfig& config, const PipelineOptions& options,
                     std::shared_ptr<const tf2::BufferCore> tf, RejectionHandler on_reject);
 
+  /*! Events worth one log line that are not rejections: a time-jump reset, switching to the
+   *  camera_fallback extrinsics, a re-seed from initialpose. Same signature as rejections. */
+  void setNoticeHandler(RejectionHandler on_notice);
+
   void onImu(const sensor_msgs::Imu& msg);
   void onRange(const sensor_msgs::Range& msg);
   void onMagneticField(const sensor_msgs::MagneticField& msg);
   /*! initialpose: must be in the runway frame and finite. */
   void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped& msg);
   /*! Returns true and fills \p result when the frame was processed. */
-  bool onImage(const sensor_msgs::Image& image, const sensor_msgs::CameraInfo& info,
-               FrameResult* result);
+  bool onImage(const sensor_msgs::Image& image, const sensor_msgs::CameraInfo& info, FrameResult* result);
+
+  /*! The newest accepted IMU body rate in the base frame and its covariance (for the twist of
+   *  ~odom); false before the first IMU sample. */
+  bool lastBodyRate(Eigen::Vector3d* rate, Eigen::Matrix3d* covariance) const;
 
   /*! Number of resets caused by time jumping back (looping bags). */
   unsigned long timeJumpResets() const;

@@ -1,0 +1,129 @@
+# Parameters of beacon_landing/LandingEstimatorNodelet (and landing_estimator_node), loaded into
+# the nodelet's private namespace by launch/landing_estimator.launch. Every parameter is listed
+# with its default; a key left out keeps that default. Bad values (wrong type, NaN, out of range,
+# equal frame names) make the nodelet refuse to start with an error naming the parameter.
+# Angles are in degrees here (the key says so), distances in metres, times in seconds.
+
+# --- Frames --------------------------------------------------------------------------------
+runway_frame: runway        # default "runway". Origin at the landing point on the centreline,
+                            # x along the landing direction, y left, z up.
+base_frame: base_link       # default "base_link". The aircraft body frame (x forward, y left, z up).
+odom_frame: ""              # default "" (none). When set, tf runway -> odom_frame is published,
+                            # computed from the existing odom_frame -> base_frame (like amcl's
+                            # map -> odom); otherwise tf runway -> base_frame.
+publish_tf: true            # default true. false: publish no tf at all.
+transform_tolerance_s: 0.1  # default 0.1 s. runway -> odom is future-dated by this much.
+
+# --- Runway --------------------------------------------------------------------------------
+runway:
+  azimuth_deg: 0.0          # default 0 deg. True bearing of the landing direction, clockwise
+                            # from north (aviation convention); relates the IMU's ENU yaw to the
+                            # runway frame.
+  # Required (default: empty, which is refused). Beacon positions [x, y] in metres in the runway
+  # frame, on the ground plane. This example: two approach lights on the centreline, then pairs
+  # either side of a 30 m wide runway.
+  beacons: [[-300, 0], [-150, 0], [0, 15], [0, -15], [300, 15], [300, -15], [600, 15], [600, -15]]
+magnetic_declination_deg: 0.0  # default 0 deg, east positive (magnetic north = true north + this).
+
+# --- Prior (the INS estimate where the approach starts; runway frame) ------------------------
+initial_pose:
+  x: -1000.0                # default -1000 m
+  y: 0.0                    # default 0 m
+  z: 52.0                   # default 52 m (about a 3 degree glide slope at 1 km)
+  yaw_deg: 0.0              # default 0 deg, in the runway frame (0: flying along the runway)
+initial_sigma:
+  xy: 100.0                 # default 100 m, horizontal standard deviation of the prior
+  z: 10.0                   # default 10 m
+  yaw_deg: 5.0              # default 5 deg
+random_seed: 1              # default 1. 0 seeds from the clock (runs differ).
+
+# --- Beacon detector (the paper's Fig. 3) ---------------------------------------------------
+detector:
+  k_sigma: 2.5              # default 2.5. A light stands this many local standard deviations
+                            # above the local mean.
+  window_px: 48             # default 48 px. Side of the local neighbourhood for mean and std.
+  min_contrast: 0.03        # default 0.03, fraction of the encoding's full scale. Absolute floor
+                            # on peak minus local mean (rejects noise in flat dark frames).
+  min_support: 0.3          # default 0.3. The 4 neighbours' summed excess over the background,
+                            # as a fraction of the peak's: a light spreads, a hot pixel does not.
+  max_detections: 64        # default 64. Strongest kept per frame; bounds the time per frame.
+  min_separation_px: 3.0    # default 3 px. Closer peaks are one light.
+  max_blob_area_px: 2500    # default 2500 px. Cap on the centroid region of one light.
+  significant_bits: 0       # default 0 (all 16). Bits used by mono16 data, e.g. 12.
+
+# --- Particle filter -------------------------------------------------------------------------
+filter:
+  particle_count: 2000      # default 2000
+  # Beacon likelihood w = exp(-gain * sum D/(D+P)^q) over the distance field D.
+  robust_p_px: 1.0          # default 1 px. The paper's P while tracking.
+  robust_q: 1.0             # default 1. The paper's q (1: each beacon's cost saturates at 1).
+  acquisition_p_px: 8.0     # default 8 px. Wider P while acquiring (a larger basin).
+  max_distance_px: 48.0     # default 48 px. Distances saturate here; unseen beacons cost this.
+  unexplained_light_cost: 0.5  # default 0.5. Cost per strong light that no beacon explains.
+  likelihood_gain: 1.0      # default 1. Log-weight per unit of robust cost.
+  # Resampling and exploration.
+  resample_ess_ratio: 0.5   # default 0.5. Systematic resampling when ESS < ratio * particle_count.
+  acquisition_min_ess_ratio: 0.2  # default 0.2. While acquiring, tempering keeps ESS above this.
+  injection_ratio: 0.01     # default 0.01. Fraction of particles probing along the runway per frame.
+  injection_span_m: 150.0   # default 150 m. Half-width of those probes' jumps.
+  injection_confirm_s: 3.0  # default 3 s. Probing goes on this long into TRACKING.
+  hypothesis_ratio: 0.2     # default 0.2. While acquiring, share of particles placed on pose
+                            # hypotheses computed from pairs of lights.
+  roughening: 0.5           # default 0.5. Jitter after resampling, fraction of spread * N^(-1/7).
+  # Motion model.
+  yaw_noise_deg: 0.2        # default 0.2 deg per sqrt(s), added to the IMU's yaw change.
+  position_noise_m: 0.3     # default 0.3 m per sqrt(s).
+  track_noise_deg: 1.0      # default 1 deg per sqrt(s), random walk of the movement azimuth.
+  climb_noise_deg: 0.5      # default 0.5 deg per sqrt(s), random walk of the movement pitch.
+  speed_noise_mps: 2.0      # default 2 m/s per sqrt(s), random walk of the speed.
+  # Prior of the movement (the pose prior is initial_pose / initial_sigma above).
+  initial_speed_mps: 25.0   # default 25 m/s, prior mean ground speed.
+  initial_speed_sigma_mps: 3.0   # default 3 m/s
+  initial_climb_deg: -3.0   # default -3 deg, prior flight-path angle (negative: descending).
+  initial_climb_sigma_deg: 1.5   # default 1.5 deg
+  initial_track_sigma_deg: 5.0   # default 5 deg around the prior yaw (crab angle unknown).
+  # Altimeter and magnetometer likelihoods.
+  altimeter_sigma_m: 0.3    # default 0.3 m
+  altimeter_outlier_ratio: 0.1   # default 0.1, mixture weight of altimeter outliers.
+  altimeter_max_age_s: 0.1  # default 0.1 s. Older readings are not used for a frame.
+  heading_sigma_deg: 5.0    # default 5 deg, magnetometer heading likelihood.
+  heading_max_age_s: 0.2    # default 0.2 s. Older magnetometer readings are not used.
+  # Lifecycle.
+  lost_timeout_s: 1.0       # default 1 s without usable beacons -> LOST.
+  min_matched_beacons: 3    # default 3. Fewer matched beacons: the frame is not usable.
+  min_matched_ratio: 0.5    # default 0.5 of the visible beacons matched for a usable frame.
+  match_radius_px: 3.0      # default 3 px. A beacon within this of a light is matched.
+  mode_radius_m: 40.0       # default 40 m. The estimate is the mean of the particles this close
+                            # to the best one.
+  min_mode_mass: 0.8        # default 0.8. Weight that mode must hold for a frame to be usable.
+  acquire_frames: 5         # default 5 usable frames in a row to declare TRACKING.
+  reseed_frames: 10         # default 10 poor frames in a row (with beacons) before re-seeding.
+  lost_spread_growth: 2.0   # default 2. Re-seed spread after LOST, multiple of the last sigma.
+  imu_timeout_s: 1.0        # default 1 s. Coast without IMU this long, then LOST.
+  imu_max_extrapolation_s: 0.1   # default 0.1 s. The core skips images further than this ahead
+                            # of the newest IMU sample (see also max_future_s below).
+  # Gauss-Newton refinement of the estimate.
+  refine: true              # default true. Polishes the estimate; learns the IMU's attitude error.
+  attitude_sigma_deg: 0.5   # default 0.5 deg. IMU roll/pitch error the refinement may correct.
+  attitude_bias_gain: 0.05  # default 0.05 per frame, low-pass gain of the attitude correction.
+  centroid_sigma_px: 0.3    # default 0.3 px. Detector centroid noise assumed by the refinement.
+  refine_prior_inflation: 4.0    # default 4. Scale of the particle covariance used as its prior.
+
+# --- Inputs and time ---------------------------------------------------------------------------
+camera_tf_wait_s: 2.0       # default 2 s (message time). How long to wait for tf base_frame ->
+                            # camera frame before using camera_fallback.
+# Fallback camera extrinsics, used only when tf has no base_frame -> camera frame transform after
+# camera_tf_wait_s. Default: unset (frames are dropped until tf has it). Both or neither; the pose
+# of the camera's optical frame in base_frame, rpy as static_transform_publisher's (fixed axes,
+# degrees). A forward camera's optical frame is rpy_deg [-90, 0, -90].
+# camera_fallback:
+#   xyz: [0.5, 0.0, -0.1]
+#   rpy_deg: [-90.0, 0.0, -90.0]
+max_future_s: 0.5           # default 0.5 s. Images stamped further ahead of the newest IMU
+                            # sample are rejected as "far in the future" (a clock problem).
+time_jump_s: 1.0            # default 1 s. Any input stamped this far behind the newest one
+                            # (a looping bag) resets the estimator to the prior.
+camera_info_warn_s: 3.0     # default 3 s. Images without camera_info this long: warning.
+
+# --- Output ---------------------------------------------------------------------------------
+particles_rate_hz: 5.0      # default 5 Hz. Cap on ~particles; 0 publishes every frame.

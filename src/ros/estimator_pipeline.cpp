@@ -1,0 +1,309 @@
+#include "beacon_landing/ros/estimator_pipeline.hpp"
+
+#include <tf2/exceptions.h>
+#include <tf2_eigen/tf2_eigen.h>
+
+#include <cmath>
+#include <limits>
+#include <opencv2/core.hpp>
+#include <sstream>
+
+#include "beacon_landing/ros/message_adapters.hpp"
+
+namespace beacon_landing {
+
+namespace {
+
+std::string seconds(double value) {
+  std::ostringstream text;
+  text.precision(3);
+  text << std::fixed << value << " s";
+  return text.str();
+}
+
+}  // namespace
+
+class EstimatorPipeline::Impl {
+ public:
+  Impl(const EstimatorConfig& config, const PipelineOptions& options,
+       std::shared_ptr<const tf2::BufferCore> tf, RejectionHandler on_reject)
+      : options_(options), tf_(std::move(tf)), on_reject_(std::move(on_reject)), estimator_(config) {}
+
+  void onImu(const sensor_msgs::Imu& msg) {
+    guarded("imu", [&] {
+      if (!admitStamp("imu", msg.header.stamp)) return;
+      Eigen::Isometry3d base_to_imu;
+      if (!lookupExtrinsics("imu", msg.header.frame_id, &base_to_imu)) return;
+      ImuSample sample;
+      Eigen::Matrix3d rate_covariance;
+      const AdapterVerdict verdict =
+          imuToSample(msg, Eigen::Quaterniond(base_to_imu.linear()), &sample, &rate_covariance);
+      if (!record("imu", verdict) || !recordCore("imu", estimator_.addImu(sample), sample.stamp)) return;
+      newest_imu_stamp_ = sample.stamp;
+      body_rate_ = sample.angular_velocity_base;
+      body_rate_covariance_ = rate_covariance;
+      has_body_rate_ = true;
+    });
+  }
+
+  void onRange(const sensor_msgs::Range& msg) {
+    guarded("altimeter", [&] {
+      if (!admitStamp("altimeter", msg.header.stamp)) return;
+      Eigen::Isometry3d base_to_sensor;
+      if (!lookupExtrinsics("altimeter", msg.header.frame_id, &base_to_sensor)) return;
+      RangeSample sample;
+      if (!record("altimeter", rangeToSample(msg, base_to_sensor, &sample))) return;
+      recordCore("altimeter", estimator_.addRange(sample), sample.stamp);
+    });
+  }
+
+  void onMagneticField(const sensor_msgs::MagneticField& msg) {
+    guarded("magnetometer", [&] {
+      if (!admitStamp("magnetometer", msg.header.stamp)) return;
+      Eigen::Isometry3d base_to_sensor;
+      if (!lookupExtrinsics("magnetometer", msg.header.frame_id, &base_to_sensor)) return;
+      MagneticSample sample;
+      const Eigen::Quaterniond rotation(base_to_sensor.linear());
+      if (!record("magnetometer", magneticFieldToSample(msg, rotation, &sample))) return;
+      recordCore("magnetometer", estimator_.addMagneticField(sample), sample.stamp);
+    });
+  }
+
+  void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped& msg) {
+    guarded("initialpose", [&] {
+      ReseedRequest request;
+      if (!record("initialpose", initialPoseToReseed(msg, options_.runway_frame, &request))) return;
+      estimator_.reseed(request.position, request.yaw_rad, request.sigma);
+      notice("initialpose", "re-seeded around the given pose");
+    });
+  }
+
+  bool onImage(const sensor_msgs::Image& image, const sensor_msgs::CameraInfo& info, FrameResult* result) {
+    bool processed = false;
+    guarded("image", [&] {
+      if (!admitStamp("image", image.header.stamp) || !updateCamera(info, image.header.stamp.toSec())) {
+        return;
+      }
+      GreyImageView view;
+      if (!record("image", greyViewFromImage(image, static_cast<int>(info.width),
+                                             static_cast<int>(info.height), &grey_buffer_, &view))) {
+        return;
+      }
+      const double ahead = view.stamp - newest_imu_stamp_;
+      if (newest_imu_stamp_ > 0.0 && ahead > options_.max_future_s) {
+        reject("image", "stamped ahead of the newest IMU sample", seconds(ahead));
+        return;
+      }
+      processed = recordCore("image", estimator_.processImage(view, result), view.stamp);
+    });
+    return processed;
+  }
+
+  bool lastBodyRate(Eigen::Vector3d* rate, Eigen::Matrix3d* covariance) const {
+    if (!has_body_rate_) return false;
+    *rate = body_rate_;
+    *covariance = body_rate_covariance_;
+    return true;
+  }
+
+  void setNoticeHandler(RejectionHandler on_notice) { on_notice_ = std::move(on_notice); }
+  unsigned long timeJumpResets() const { return time_jump_resets_; }
+  const RejectionCounters& rejections() const { return counters_; }
+  LandingEstimator& estimator() { return estimator_; }
+  const PipelineOptions& options() const { return options_; }
+
+ private:
+  /*! Runs one message's handling; any exception becomes a rejection (nothing may escape into the
+   *  nodelet manager's callback thread). */
+  template <typename Handling>
+  void guarded(const std::string& input, Handling handling) {
+    try {
+      handling();
+    } catch (const std::exception& e) {
+      reject(input, "internal error", e.what());
+    }
+  }
+
+  void reject(const std::string& input, const std::string& reason, const std::string& detail = {}) {
+    ++counters_.by_reason[input + ": " + reason];
+    ++counters_.total;
+    if (on_reject_) on_reject_(input, detail.empty() ? reason : reason + " (" + detail + ")");
+  }
+
+  void notice(const std::string& input, const std::string& text) {
+    if (on_notice_) on_notice_(input, text);
+  }
+
+  /*! Counts an adapter's verdict; true when the message may go on. */
+  bool record(const std::string& input, const AdapterVerdict& verdict) {
+    switch (verdict.kind) {
+      case AdapterVerdict::Kind::kAccepted:
+        return true;
+      case AdapterVerdict::Kind::kIgnored:
+        ++counters_.ignored_by_reason[input + ": " + verdict.reason];
+        return false;
+      case AdapterVerdict::Kind::kRejected:
+        reject(input, verdict.reason, verdict.detail);
+        return false;
+    }
+    return false;
+  }
+
+  /*! Counts the core's verdict; an accepted input advances the newest stamp. */
+  bool recordCore(const std::string& input, InputVerdict verdict, double stamp) {
+    if (verdict != InputVerdict::kAccepted) {
+      reject(input, verdict == InputVerdict::kStale ? "out-of-order or duplicate stamp" : toString(verdict));
+      return false;
+    }
+    newest_stamp_ = std::max(newest_stamp_, stamp);
+    return true;
+  }
+
+  /*! Rejects unset stamps; a stamp far behind everything seen so far (a looping bag, a restarted
+   *  simulator) resets the estimator instead of being dropped as stale. */
+  bool admitStamp(const std::string& input, const ros::Time& stamp) {
+    if (stamp.isZero()) {
+      reject(input, "header.stamp is zero");
+      return false;
+    }
+    const double back = newest_stamp_ - stamp.toSec();
+    if (newest_stamp_ > 0.0 && back > options_.time_jump_s) {
+      estimator_.reset();
+      ++time_jump_resets_;
+      newest_stamp_ = 0.0;
+      newest_imu_stamp_ = 0.0;
+      camera_tf_missing_since_ = 0.0;
+      has_body_rate_ = false;
+      notice(input, "time jumped back by " + seconds(back) + ": estimator reset");
+    }
+    return true;
+  }
+
+  /*! Pose of \p frame_id in the base frame from tf (latest: extrinsics are static). */
+  bool lookupExtrinsics(const std::string& input, const std::string& frame_id,
+                        Eigen::Isometry3d* base_to_frame) {
+    std::string error;
+    if (tryLookup(frame_id, base_to_frame, &error)) return true;
+    reject(input, "no extrinsics from tf", error);
+    return false;
+  }
+
+  bool tryLookup(const std::string& frame_id, Eigen::Isometry3d* base_to_frame, std::string* error) {
+    const std::string frame = normalizedFrameId(frame_id);
+    if (frame.empty()) {
+      *error = "empty header.frame_id";
+      return false;
+    }
+    if (frame == options_.base_frame) {
+      *base_to_frame = Eigen::Isometry3d::Identity();
+      return true;
+    }
+    try {
+      *base_to_frame = tf2::transformToEigen(tf_->lookupTransform(options_.base_frame, frame, ros::Time(0)));
+      return true;
+    } catch (const tf2::TransformException& e) {
+      *error = options_.base_frame + " -> " + frame + ": " + e.what();
+      return false;
+    }
+  }
+
+  /*! Keeps the estimator's camera in step with camera_info and the extrinsics; the model is
+   *  rebuilt only when one of them changes. */
+  bool updateCamera(const sensor_msgs::CameraInfo& info, double stamp) {
+    if (!has_info_ || !sameCalibration(info, last_info_)) {
+      last_info_ = info;
+      has_info_ = true;
+      info_verdict_ = cameraModelFromInfo(info, &camera_);
+      camera_changed_ = true;
+    }
+    if (!record("camera_info", info_verdict_)) return false;
+
+    Eigen::Isometry3d base_to_camera;
+    if (!cameraExtrinsics(info.header.frame_id, stamp, &base_to_camera)) return false;
+    if (camera_changed_ || !estimator_.hasCamera() ||
+        !base_to_camera.isApprox(estimator_.baseToCamera(), 1e-12)) {
+      estimator_.setCamera(camera_, base_to_camera);
+      camera_changed_ = false;
+    }
+    return true;
+  }
+
+  /*! tf first; while it is missing wait camera_tf_wait_s (stamp time), then the fallback. */
+  bool cameraExtrinsics(const std::string& frame_id, double stamp, Eigen::Isometry3d* base_to_camera) {
+    std::string error;
+    if (tryLookup(frame_id, base_to_camera, &error)) {
+      camera_tf_missing_since_ = 0.0;
+      return true;
+    }
+    if (camera_tf_missing_since_ <= 0.0) camera_tf_missing_since_ = stamp;
+    if (stamp - camera_tf_missing_since_ < options_.camera_tf_wait_s) {
+      reject("image", "waiting for the camera's tf", error);
+      return false;
+    }
+    if (!options_.has_camera_fallback) {
+      reject("image", "no camera extrinsics from tf and no camera_fallback parameters", error);
+      return false;
+    }
+    if (!fallback_announced_) {
+      notice("image", "no tf for the camera (" + error + "); using camera_fallback/xyz and rpy_deg");
+      fallback_announced_ = true;
+    }
+    *base_to_camera = options_.camera_fallback;
+    return true;
+  }
+
+  PipelineOptions options_;
+  std::shared_ptr<const tf2::BufferCore> tf_;
+  RejectionHandler on_reject_;
+  RejectionHandler on_notice_;
+  LandingEstimator estimator_;
+  RejectionCounters counters_;
+  unsigned long time_jump_resets_ = 0;
+
+  // Stamps in seconds; zero means "none yet" (zero stamps are rejected on entry).
+  double newest_stamp_ = 0.0;
+  double newest_imu_stamp_ = 0.0;
+  double camera_tf_missing_since_ = 0.0;
+  bool fallback_announced_ = false;
+
+  sensor_msgs::CameraInfo last_info_;
+  bool has_info_ = false;
+  AdapterVerdict info_verdict_;
+  CameraModel camera_;
+  bool camera_changed_ = false;
+  cv::Mat grey_buffer_;
+
+  Eigen::Vector3d body_rate_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d body_rate_covariance_ = Eigen::Matrix3d::Zero();
+  bool has_body_rate_ = false;
+};
+
+EstimatorPipeline::EstimatorPipeline(const EstimatorConfig& config, const PipelineOptions& options,
+                                     std::shared_ptr<const tf2::BufferCore> tf, RejectionHandler on_reject)
+    : impl_(std::make_shared<Impl>(config, options, std::move(tf), std::move(on_reject))) {}
+
+void EstimatorPipeline::setNoticeHandler(RejectionHandler on_notice) {
+  impl_->setNoticeHandler(std::move(on_notice));
+}
+void EstimatorPipeline::onImu(const sensor_msgs::Imu& msg) { impl_->onImu(msg); }
+void EstimatorPipeline::onRange(const sensor_msgs::Range& msg) { impl_->onRange(msg); }
+void EstimatorPipeline::onMagneticField(const sensor_msgs::MagneticField& msg) {
+  impl_->onMagneticField(msg);
+}
+void EstimatorPipeline::onInitialPose(const geometry_msgs::PoseWithCovarianceStamped& msg) {
+  impl_->onInitialPose(msg);
+}
+bool EstimatorPipeline::onImage(const sensor_msgs::Image& image, const sensor_msgs::CameraInfo& info,
+                                FrameResult* result) {
+  return impl_->onImage(image, info, result);
+}
+bool EstimatorPipeline::lastBodyRate(Eigen::Vector3d* rate, Eigen::Matrix3d* covariance) const {
+  return impl_->lastBodyRate(rate, covariance);
+}
+unsigned long EstimatorPipeline::timeJumpResets() const { return impl_->timeJumpResets(); }
+const RejectionCounters& EstimatorPipeline::rejections() const { return impl_->rejections(); }
+const LandingEstimator& EstimatorPipeline::estimator() const { return impl_->estimator(); }
+LandingEstimator& EstimatorPipeline::estimator() { return impl_->estimator(); }
+const PipelineOptions& EstimatorPipeline::options() const { return impl_->options(); }
+
+}  // namespace beacon_landing

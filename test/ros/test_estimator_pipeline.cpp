@@ -1,0 +1,208 @@
+// EstimatorPipeline with a tf2::BufferCore and the real core, no master: a consistent synthetic
+// approach is processed frame by frame, and the time, tf and camera cases of issue 6 (8, 9 and
+// parts of 1-3) end as counted rejections or resets.
+#include <gtest/gtest.h>
+#include <tf2_eigen/tf2_eigen.h>
+
+#include "beacon_landing/core/geometry.hpp"
+#include "beacon_landing/ros/estimator_pipeline.hpp"
+#include "synthetic_scene.hpp"
+
+namespace beacon_landing {
+namespace {
+
+using test::SyntheticScene;
+
+constexpr double kStampOffset = 1000.0;  // the scene's t = 0 on the message clock
+
+EstimatorConfig testConfig() {
+  EstimatorConfig config;
+  config.runway.azimuth_rad = degToRad(75.0);
+  config.runway.beacons = {{-300, 0}, {-150, 0},  {0, 15},   {0, -15},
+                           {300, 15}, {300, -15}, {600, 15}, {600, -15}};
+  config.filter.particle_count = 1000;
+  // The INS prior is off the scene's true start (-1000, 0, 52) by 67 m and 4 m.
+  config.prior.x = -1060.0;
+  config.prior.y = 30.0;
+  config.prior.z = 56.0;
+  return config;
+}
+
+class PipelineTest : public ::testing::Test {
+ protected:
+  explicit PipelineTest(bool with_camera_tf = true) : scene_(testConfig().runway, "base_link") {
+    tf_ = std::make_shared<tf2::BufferCore>();
+    for (const auto& transform : scene_.staticTransforms()) {
+      if (with_camera_tf || transform.child_frame_id != SyntheticScene::kCameraFrame) {
+        tf_->setTransform(transform, "test", true);
+      }
+    }
+  }
+
+  void makePipeline(const PipelineOptions& options = PipelineOptions()) {
+    pipeline_ = std::make_unique<EstimatorPipeline>(
+        testConfig(), options, tf_, [this](const std::string& input, const std::string& reason) {
+          messages_.push_back(input + ": " + reason);
+        });
+    pipeline_->setNoticeHandler(
+        [this](const std::string&, const std::string& text) { notices_.push_back(text); });
+  }
+
+  /*! Feeds IMU at 100 Hz, altimeter at 20 Hz and frames at 10 Hz over scene time [t0, t1);
+   *  returns the number of frames processed. */
+  int feed(double t0, double t1, double stamp_offset = kStampOffset) {
+    int processed = 0;
+    for (int tick = static_cast<int>(std::lround(t0 * 100)); tick < std::lround(t1 * 100); ++tick) {
+      const double t = tick / 100.0;
+      const ros::Time stamp(stamp_offset + t);
+      pipeline_->onImu(scene_.imu(t, stamp));
+      if (tick % 5 == 0) pipeline_->onRange(scene_.altimeter(t, stamp));
+      if (tick % 10 == 0) {
+        ++frames_fed_;
+        if (pipeline_->onImage(scene_.image(t, stamp), scene_.cameraInfo(stamp), &result_)) ++processed;
+      }
+    }
+    return processed;
+  }
+
+  unsigned long count(const std::string& key) const {
+    const auto& by_reason = pipeline_->rejections().by_reason;
+    const auto found = by_reason.find(key);
+    return found == by_reason.end() ? 0 : found->second;
+  }
+
+  SyntheticScene scene_;
+  std::shared_ptr<tf2::BufferCore> tf_;
+  std::unique_ptr<EstimatorPipeline> pipeline_;
+  std::vector<std::string> messages_, notices_;
+  FrameResult result_;
+  int frames_fed_ = 0;
+};
+
+TEST_F(PipelineTest, ProcessesEveryFrameOfAConsistentApproach) {
+  makePipeline();
+  const int processed = feed(0.0, 6.0);
+  EXPECT_EQ(processed, frames_fed_);
+  EXPECT_EQ(pipeline_->rejections().total, 0u) << (messages_.empty() ? "" : messages_.front());
+  EXPECT_EQ(pipeline_->rejections().ignored_by_reason.size(), 0u);
+  EXPECT_TRUE(pipeline_->estimator().baseToCamera().isApprox(
+      tf2::transformToEigen(scene_.staticTransforms()[0]), 1e-9));
+
+  // The adapters' conventions (IMU mounting, runway azimuth, camera extrinsics) must all agree
+  // for the filter to lock on from the offset prior; a wrong one costs far more than these bounds.
+  // Along the track the range is the weakest direction this far out, so it gets the widest bound.
+  const Eigen::Isometry3d truth = scene_.runwayToBase(5.9);
+  const Eigen::Vector3d error = result_.pose.position - truth.translation();
+  EXPECT_LT(std::abs(error.x()), 50.0) << error.transpose();
+  EXPECT_LT(std::abs(error.y()), 5.0) << error.transpose();
+  EXPECT_LT(std::abs(error.z()), 5.0) << error.transpose();
+  const YawPitchRoll attitude = yawPitchRollFromRotation(result_.pose.orientation.toRotationMatrix());
+  EXPECT_LT(std::abs(radToDeg(attitude.yaw)), 2.0);
+  EXPECT_LT(std::abs(radToDeg(attitude.roll)), 0.5);
+  EXPECT_LT(std::abs(radToDeg(attitude.pitch)), 0.5);
+  EXPECT_EQ(result_.state, EstimatorState::kTracking);
+}
+
+TEST_F(PipelineTest, TimeJumpBackResetsAndContinues) {
+  makePipeline();
+  feed(0.0, 1.0);
+  EXPECT_EQ(pipeline_->timeJumpResets(), 0u);
+  // A looping bag: the clock starts over 1 s of message time earlier.
+  const int processed = feed(0.0, 1.0, kStampOffset - 0.5);
+  EXPECT_EQ(pipeline_->timeJumpResets(), 1u);
+  EXPECT_EQ(processed, 10);
+  ASSERT_EQ(notices_.size(), 1u);
+  EXPECT_NE(notices_[0].find("time jumped back"), std::string::npos) << notices_[0];
+  EXPECT_EQ(pipeline_->rejections().total, 0u) << (messages_.empty() ? "" : messages_.front());
+}
+
+TEST_F(PipelineTest, OutOfOrderDuplicateAndFutureStampsAreRejected) {
+  makePipeline();
+  feed(0.0, 1.0);
+  pipeline_->onImu(scene_.imu(0.95, ros::Time(kStampOffset + 0.95)));  // older than the newest
+  pipeline_->onImu(scene_.imu(0.99, ros::Time(kStampOffset + 0.99)));  // the newest again
+  EXPECT_EQ(count("imu: out-of-order or duplicate stamp"), 2u);
+  const ros::Time future(kStampOffset + 5.0);
+  EXPECT_FALSE(pipeline_->onImage(scene_.image(5.0, future), scene_.cameraInfo(future), &result_));
+  EXPECT_EQ(count("image: stamped ahead of the newest IMU sample"), 1u);
+  EXPECT_EQ(pipeline_->timeJumpResets(), 0u) << "a rejected future stamp must not move the clock";
+  EXPECT_EQ(feed(1.0, 1.5), 5) << "good data after the bad";
+}
+
+TEST_F(PipelineTest, BadImagesAndCameraInfoAreCountedAndReported) {
+  makePipeline();
+  feed(0.0, 0.5);
+  const ros::Time stamp(kStampOffset + 0.55);
+  pipeline_->onImu(scene_.imu(0.55, stamp));
+  sensor_msgs::Image float_image = scene_.image(0.55, stamp);
+  float_image.encoding = "32FC1";
+  EXPECT_FALSE(pipeline_->onImage(float_image, scene_.cameraInfo(stamp), &result_));
+  EXPECT_EQ(count("image: unsupported encoding (need mono8, mono16, rgb8 or bgr8)"), 1u);
+  ASSERT_FALSE(messages_.empty());
+  EXPECT_NE(messages_.back().find("'32FC1'"), std::string::npos) << messages_.back();
+
+  sensor_msgs::CameraInfo uncalibrated = scene_.cameraInfo(stamp);
+  uncalibrated.K.fill(0.0);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_FALSE(pipeline_->onImage(scene_.image(0.55, stamp), uncalibrated, &result_));
+  EXPECT_EQ(count("camera_info: uncalibrated camera (K is all zero)"), 3u);
+  EXPECT_EQ(feed(0.6, 1.0), 4) << "a good camera_info afterwards is taken again";
+}
+
+TEST_F(PipelineTest, InitialPoseInAnotherFrameIsRejectedAndInTheRunwayFrameReseeds) {
+  makePipeline();
+  feed(0.0, 0.5);
+  geometry_msgs::PoseWithCovarianceStamped initial_pose;
+  initial_pose.header.frame_id = "map";
+  initial_pose.pose.pose.orientation.w = 1.0;
+  pipeline_->onInitialPose(initial_pose);
+  EXPECT_EQ(count("initialpose: not in the runway frame"), 1u);
+  initial_pose.header.frame_id = "runway";
+  initial_pose.pose.pose.position.x = -990;
+  initial_pose.pose.pose.position.z = 52;
+  pipeline_->onInitialPose(initial_pose);
+  EXPECT_EQ(pipeline_->rejections().total, 1u);
+  EXPECT_EQ(pipeline_->estimator().state(), EstimatorState::kInitializing);
+}
+
+TEST_F(PipelineTest, MessagesWithoutExtrinsicsAreRejected) {
+  makePipeline();
+  sensor_msgs::Imu imu = scene_.imu(0.0, ros::Time(kStampOffset));
+  imu.header.frame_id = "unknown_imu";
+  pipeline_->onImu(imu);
+  EXPECT_EQ(count("imu: no extrinsics from tf"), 1u);
+  imu.header.frame_id = "";
+  pipeline_->onImu(imu);
+  EXPECT_EQ(count("imu: no extrinsics from tf"), 2u);
+  EXPECT_NE(messages_.back().find("empty header.frame_id"), std::string::npos) << messages_.back();
+}
+
+class PipelineWithoutCameraTfTest : public PipelineTest {
+ protected:
+  PipelineWithoutCameraTfTest() : PipelineTest(false) {}
+};
+
+TEST_F(PipelineWithoutCameraTfTest, WaitsThenUsesTheFallbackOnce) {
+  PipelineOptions options;
+  options.camera_tf_wait_s = 0.5;
+  options.has_camera_fallback = true;
+  options.camera_fallback = tf2::transformToEigen(scene_.staticTransforms()[0]);
+  makePipeline(options);
+  const int processed = feed(0.0, 2.0);
+  EXPECT_EQ(count("image: waiting for the camera's tf"), 5u);
+  EXPECT_EQ(processed, frames_fed_ - 5);
+  ASSERT_EQ(notices_.size(), 1u);
+  EXPECT_NE(notices_[0].find("camera_fallback"), std::string::npos) << notices_[0];
+}
+
+TEST_F(PipelineWithoutCameraTfTest, WithoutAFallbackFramesAreRejected) {
+  PipelineOptions options;
+  options.camera_tf_wait_s = 0.5;
+  makePipeline(options);
+  EXPECT_EQ(feed(0.0, 1.0), 0);
+  EXPECT_EQ(count("image: waiting for the camera's tf"), 5u);
+  EXPECT_EQ(count("image: no camera extrinsics from tf and no camera_fallback parameters"), 5u);
+}
+
+}  // namespace
+}  // namespace beacon_landing
