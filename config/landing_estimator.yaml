@@ -81,7 +81,9 @@ filter:
   initial_speed_sigma_mps: 3.0   # default 3 m/s
   initial_climb_deg: -3.0   # default -3 deg, prior flight-path angle (negative: descending).
   initial_climb_sigma_deg: 1.5   # default 1.5 deg
-  initial_track_sigma_deg: 5.0   # default 5 deg around the prior yaw (crab angle unknown).
+  initial_track_deg: 0.0    # default 0 deg, prior ground track in the runway frame. On final the
+                            # track follows the runway whatever the heading (a crosswind crabs the nose).
+  initial_track_sigma_deg: 10.0  # default 10 deg, its spread (intercept angle).
   # Altimeter and magnetometer likelihoods.
   altimeter_sigma_m: 0.3    # default 0.3 m
   altimeter_outlier_ratio: 0.1   # default 0.1, mixture weight of altimeter outliers.

@@ -83,6 +83,7 @@ bool EstimatorConfig::validate(std::string* error) const {
   c.inRange("filter/initial_speed_sigma_mps", filter.initial_speed_sigma_mps, 0.0, 100.0);
   c.inRange("filter/initial_climb_deg", filter.initial_climb_deg, -30.0, 30.0);
   c.inRange("filter/initial_climb_sigma_deg", filter.initial_climb_sigma_deg, 0.0, 30.0);
+  c.inRange("filter/initial_track_deg", filter.initial_track_deg, -180.0, 180.0);
   c.inRange("filter/initial_track_sigma_deg", filter.initial_track_sigma_deg, 0.0, 90.0);
   c.positive("filter/altimeter_sigma_m", filter.altimeter_sigma_m);
   c.inRange("filter/altimeter_outlier_ratio", filter.altimeter_outlier_ratio, 0.0, 1.0);

@@ -96,8 +96,7 @@ class LandingEstimator::Impl {
       particles_.z[i] = position.z() + sigma(2) * rng_.gaussian();
       particles_.yaw[i] = wrapAngle(yaw + sigma(3) * rng_.gaussian());
       if (!keep_motion) {
-        // The track starts near each particle's own heading: the crab angle is what is unknown.
-        particles_.track[i] = wrapAngle(particles_.yaw[i] + degToRad(f.initial_track_sigma_deg) * rng_.gaussian());
+        particles_.track[i] = drawInitialTrack();
         particles_.climb[i] = degToRad(f.initial_climb_deg + f.initial_climb_sigma_deg * rng_.gaussian());
         particles_.speed[i] = std::max(0.0, f.initial_speed_mps + f.initial_speed_sigma_mps * rng_.gaussian());
       }
@@ -105,6 +104,13 @@ class LandingEstimator::Impl {
       particles_.weight[i] = 1.0 / particles_.size();
     }
     moments_ = particles_.moments();
+  }
+
+  /*! On final the ground track follows the runway whatever the heading: in a crosswind the
+   *  nose points into the wind by the crab angle, the track does not. */
+  double drawInitialTrack() {
+    const FilterConfig& f = config_.filter;
+    return wrapAngle(degToRad(f.initial_track_deg + f.initial_track_sigma_deg * rng_.gaussian()));
   }
 
   void setCamera(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera) {
@@ -217,7 +223,7 @@ class LandingEstimator::Impl {
    *  imply, within a few sigmas of the cloud (see pose_hypotheses.hpp). */
   void proposeFromLights(const YawPitchRoll& attitude, const LikelihoodParameters& lp) {
     const FilterConfig& f = config_.filter;
-    if (ideal_lights_.size() < 2 || !(f.hypothesis_ratio > 0.0)) return;
+    if (static_cast<int>(ideal_lights_.size()) < f.min_matched_beacons || !(f.hypothesis_ratio > 0.0)) return;
     const CloudMoments cloud = particles_.moments();
     const Eigen::Matrix4d& c = cloud.pose_covariance;
     HypothesisGate gate;
@@ -228,6 +234,15 @@ class LandingEstimator::Impl {
     gate.radius_yaw_rad = 3.0 * std::sqrt(c(3, 3)) + degToRad(2.0);
     hypotheses_.generate(ideal_lights_, attitude.roll, attitude.pitch, gate, beacons_, light_field_, lp,
                          &hypothesis_list_);
+    // Only hypotheses that explain the frame as well as a usable estimate would may seed
+    // particles: two stray lights (a glint, the sun) imply a pose too.
+    hypothesis_list_.erase(std::remove_if(hypothesis_list_.begin(), hypothesis_list_.end(),
+                                          [&](const PoseHypothesis& h) {
+                                            const BeaconMatch m = beacons_.match(light_field_, h.position, h.yaw,
+                                                                                 f.match_radius_px);
+                                            return !isUsable(m);
+                                          }),
+                           hypothesis_list_.end());
     if (hypothesis_list_.empty()) return;
     const int n = particles_.size();
     const int count = static_cast<int>(f.hypothesis_ratio * n);
@@ -238,7 +253,7 @@ class LandingEstimator::Impl {
       particles_.y[i] = h.position.y() + kHypothesisSigmaXyM * rng_.gaussian();
       particles_.z[i] = h.position.z() + kHypothesisSigmaZM * rng_.gaussian();
       particles_.yaw[i] = wrapAngle(h.yaw + kHypothesisSigmaYawRad * rng_.gaussian());
-      particles_.track[i] = wrapAngle(particles_.yaw[i] + degToRad(f.initial_track_sigma_deg) * rng_.gaussian());
+      particles_.track[i] = drawInitialTrack();
     }
   }
 
@@ -288,12 +303,16 @@ class LandingEstimator::Impl {
                                    -max_correction, max_correction);
   }
 
+  bool isUsable(const BeaconMatch& m) const {
+    const FilterConfig& f = config_.filter;
+    return m.matched >= f.min_matched_beacons && m.matched >= f.min_matched_ratio * m.visible;
+  }
+
   void updateLifecycle(double stamp, const BeaconMatch& match, bool imu_timed_out) {
     const FilterConfig& f = config_.filter;
     reseeded_ = false;
     // A frame is usable when the estimate explains it and the cloud agrees on one place.
-    const bool usable = !imu_timed_out && match.matched >= f.min_matched_beacons &&
-                        match.matched >= f.min_matched_ratio * match.visible && moments_.mode_mass >= f.min_mode_mass;
+    const bool usable = !imu_timed_out && isUsable(match) && moments_.mode_mass >= f.min_mode_mass;
     usable_streak_ = usable ? usable_streak_ + 1 : 0;
     if (usable) last_usable_stamp_ = stamp;
     const bool lights_present = static_cast<int>(detections_.size()) >= f.min_matched_beacons;

@@ -129,6 +129,7 @@ void loadFilter(KeyLoader& keys, FilterConfig* c) {
   keys.number("filter/initial_speed_sigma_mps", &c->initial_speed_sigma_mps);
   keys.number("filter/initial_climb_deg", &c->initial_climb_deg);
   keys.number("filter/initial_climb_sigma_deg", &c->initial_climb_sigma_deg);
+  keys.number("filter/initial_track_deg", &c->initial_track_deg);
   keys.number("filter/initial_track_sigma_deg", &c->initial_track_sigma_deg);
   keys.number("filter/altimeter_sigma_m", &c->altimeter_sigma_m);
   keys.number("filter/altimeter_outlier_ratio", &c->altimeter_outlier_ratio);

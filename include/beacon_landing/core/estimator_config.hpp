@@ -45,7 +45,8 @@ struct FilterConfig {
   double initial_speed_sigma_mps = 3.0;   // filter/initial_speed_sigma_mps
   double initial_climb_deg = -3.0;    // filter/initial_climb_deg: prior flight-path angle (negative descends)
   double initial_climb_sigma_deg = 1.5;   // filter/initial_climb_sigma_deg
-  double initial_track_sigma_deg = 5.0;   // filter/initial_track_sigma_deg: around the prior yaw (crab unknown)
+  double initial_track_deg = 0.0;     // filter/initial_track_deg: prior ground track, runway frame (0: along the runway)
+  double initial_track_sigma_deg = 10.0;  // filter/initial_track_sigma_deg: its spread (intercept angle on final)
   double altimeter_sigma_m = 0.3;     // filter/altimeter_sigma_m
   double altimeter_outlier_ratio = 0.1;   // filter/altimeter_outlier_ratio: mixture weight of outliers
   double altimeter_max_age_s = 0.1;   // filter/altimeter_max_age_s: older readings are not used
