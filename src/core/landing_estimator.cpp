@@ -113,13 +113,20 @@ class LandingEstimator::Impl {
     return wrapAngle(degToRad(f.initial_track_deg + f.initial_track_sigma_deg * rng_.gaussian()));
   }
 
-  void setCamera(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera) {
+  bool setCamera(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera, std::string* error) {
+    const int window = config_.detector.window_px;
+    if (window > std::min(camera.width(), camera.height())) {
+      *error = "detector/window_px = " + std::to_string(window) + " is larger than the " +
+               std::to_string(camera.width()) + "x" + std::to_string(camera.height()) + " image";
+      return false;
+    }
     camera_ = camera;
     base_to_camera_ = base_to_camera;
     has_camera_ = true;
     detector_.reserve(camera.width(), camera.height());
     refiner_.setGeometry(camera_, base_to_camera_, config_.runway.beacons);
     hypotheses_.setGeometry(camera_, base_to_camera_, config_.runway.beacons);
+    return true;
   }
 
   InputVerdict addImu(const ImuSample& s) { return imu_.add(s) ? InputVerdict::kAccepted : InputVerdict::kStale; }
@@ -445,8 +452,9 @@ class LandingEstimator::Impl {
 LandingEstimator::LandingEstimator(const EstimatorConfig& config) : impl_(std::make_unique<Impl>(config)) {}
 LandingEstimator::~LandingEstimator() = default;
 
-void LandingEstimator::setCamera(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera) {
-  impl_->setCamera(camera, base_to_camera);
+bool LandingEstimator::setCamera(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera,
+                                 std::string* error) {
+  return impl_->setCamera(camera, base_to_camera, error);
 }
 bool LandingEstimator::hasCamera() const { return impl_->has_camera_; }
 InputVerdict LandingEstimator::addImu(const ImuSample& s) { return impl_->addImu(s); }

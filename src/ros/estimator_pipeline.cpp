@@ -222,7 +222,11 @@ class EstimatorPipeline::Impl {
     if (!cameraExtrinsics(info.header.frame_id, stamp, &base_to_camera)) return false;
     if (camera_changed_ || !estimator_.hasCamera() ||
         !base_to_camera.isApprox(estimator_.baseToCamera(), 1e-12)) {
-      estimator_.setCamera(camera_, base_to_camera);
+      std::string error;
+      if (!estimator_.setCamera(camera_, base_to_camera, &error)) {
+        reject("camera_info", "camera unusable with the estimator's parameters", error);
+        return false;
+      }
       camera_changed_ = false;
     }
     return true;

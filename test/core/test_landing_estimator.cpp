@@ -34,7 +34,8 @@ struct ApproachRun {
 ApproachRun flyApproach(LandingEstimator* estimator, const CameraModel& camera, double duration,
                         double yaw_bias = degToRad(4.0), double blackout_from = -1.0, double blackout_to = -1.0) {
   const Eigen::Isometry3d base_to_camera = test::makeBaseToCamera();
-  estimator->setCamera(camera, base_to_camera);
+  std::string error;
+  EXPECT_TRUE(estimator->setCamera(camera, base_to_camera, &error)) << error;
   const RunwayModel runway = estimator->config().runway;
   const Eigen::Matrix3d enu_from_runway = enuToRunwayRotation(runway.azimuth_rad).transpose();
   std::mt19937 rng(11);
@@ -132,7 +133,8 @@ TEST(LandingEstimator, RejectsFramesItCannotUse) {
   GreyImageView view{image.data, image.cols, image.rows, image.step, 8, 10.0};
   FrameResult result;
   EXPECT_EQ(estimator.processImage(view, &result), InputVerdict::kNoCamera);
-  estimator.setCamera(test::makeCamera(false), test::makeBaseToCamera());
+  std::string error;
+  ASSERT_TRUE(estimator.setCamera(test::makeCamera(false), test::makeBaseToCamera(), &error)) << error;
   EXPECT_EQ(estimator.processImage(view, &result), InputVerdict::kNoImu);
   ImuSample imu;
   imu.stamp = 10.0;
@@ -144,6 +146,19 @@ TEST(LandingEstimator, RejectsFramesItCannotUse) {
   small.width = 320;
   small.stamp = 10.04;
   EXPECT_EQ(estimator.processImage(small, &result), InputVerdict::kBadImage);
+}
+
+TEST(LandingEstimator, RefusesACameraSmallerThanTheDetectorWindow) {
+  const test::TruthPose start = test::approachPose(0.0, kStartDistance);
+  EstimatorConfig config = makeConfig(start, Eigen::Vector4d::Zero());
+  config.detector.window_px = 300;
+  LandingEstimator estimator(config);
+  std::string error;
+  EXPECT_FALSE(estimator.setCamera(test::makeCamera(false, 320, 256), test::makeBaseToCamera(), &error));
+  EXPECT_NE(error.find("detector/window_px"), std::string::npos) << error;
+  EXPECT_FALSE(estimator.hasCamera());
+  EXPECT_TRUE(estimator.setCamera(test::makeCamera(false, 640, 512), test::makeBaseToCamera(), &error)) << error;
+  EXPECT_TRUE(estimator.hasCamera());
 }
 
 TEST(EstimatorConfig, ValidateNamesTheBadParameter) {

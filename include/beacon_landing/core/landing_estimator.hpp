@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "beacon_landing/core/beacon_detector.hpp"
@@ -60,8 +61,10 @@ class LandingEstimator {
   LandingEstimator& operator=(const LandingEstimator&) = delete;
 
   /*! Camera intrinsics and the pose of its optical frame in the base frame. Call again when
-   *  either changes; the detector's buffers are sized here, not per frame. */
-  void setCamera(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera);
+   *  either changes; the detector's buffers are sized here, not per frame. Returns false (and
+   *  keeps the previous camera) when the camera cannot work with the configuration, e.g. a
+   *  detector window larger than the image; \p error names the parameter. */
+  bool setCamera(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera, std::string* error);
   bool hasCamera() const;
 
   InputVerdict addImu(const ImuSample& sample);
