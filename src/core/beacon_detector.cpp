@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace beacon_landing {
 
@@ -14,10 +15,25 @@ constexpr int kNeighbourBlocks = 3;
 // Below this the std of a block is quantisation noise, not texture; full scale fraction.
 constexpr double kStdFloor = 1.0 / 1024.0;
 
-float median9(float* v) {
-  std::nth_element(v, v + 4, v + 9);
-  return v[4];
+/*! Median of nine by the classic 19-exchange network (Paeth): branch-free, several times
+ *  cheaper than nth_element on a run of nine. */
+float median9(float* p) {
+  auto sort2 = [p](int a, int b) {
+    const float lo = std::min(p[a], p[b]), hi = std::max(p[a], p[b]);
+    p[a] = lo;
+    p[b] = hi;
+  };
+  sort2(1, 2); sort2(4, 5); sort2(7, 8); sort2(0, 1); sort2(3, 4); sort2(6, 7);
+  sort2(1, 2); sort2(4, 5); sort2(7, 8); sort2(0, 3); sort2(5, 8); sort2(4, 7);
+  sort2(3, 6); sort2(1, 4); sort2(2, 5); sort2(4, 7); sort2(4, 2); sort2(6, 4);
+  sort2(4, 2);
+  return p[4];
 }
+
+/*! Accumulator wide enough for a block row of pixels and their squares: 32 bits hold the squares
+ *  of a 512 pixel run of 8-bit data and let the compiler vectorise; 16-bit data needs 64. */
+template <typename Pixel>
+using BlockAccumulator = std::conditional_t<sizeof(Pixel) == 1, std::uint32_t, std::uint64_t>;
 
 }  // namespace
 
@@ -73,13 +89,14 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
     double* sums_sq = &block_sum_sq_[static_cast<size_t>(y / block) * bw];
     for (int bx = 0; bx < bw; ++bx) {
       const int x_end = std::min(w, (bx + 1) * block);
-      std::uint64_t s = 0, s2 = 0;
+      BlockAccumulator<Pixel> s = 0, s2 = 0, saturated_here = 0;
       for (int x = bx * block; x < x_end; ++x) {
-        const std::uint64_t v = r[x];
+        const BlockAccumulator<Pixel> v = r[x];
         s += v;
         s2 += v * v;
-        saturated += r[x] >= saturated_value;
+        saturated_here += r[x] >= saturated_value;
       }
+      saturated += static_cast<int>(saturated_here);
       sums[bx] += static_cast<double>(s);
       sums_sq[bx] += static_cast<double>(s2);
     }
@@ -132,6 +149,10 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
       const size_t bi = static_cast<size_t>(by) * bw + bx;
       const float threshold = block_threshold_[bi];
       const int x_begin = std::max(1, bx * block), x_end = std::min(w - 1, (bx + 1) * block);
+      // Most of a frame is background: one vectorisable maximum skips the whole run.
+      Pixel run_max = 0;
+      for (int x = x_begin; x < x_end; ++x) run_max = std::max(run_max, r[x]);
+      if (run_max < threshold) continue;
       for (int x = x_begin; x < x_end; ++x) {
         const Pixel v = r[x];
         if (v < threshold) continue;

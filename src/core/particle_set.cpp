@@ -11,6 +11,7 @@ void ParticleSet::resize(int count) {
   weight.assign(count, count > 0 ? 1.0 / count : 0.0);
   for (auto& s : scratch_) s.assign(count, 0.0);
   candidate_weight_.assign(count, 0.0);
+  for (auto* v : {&velocity_x_, &velocity_y_, &velocity_z_}) v->assign(count, 0.0);
   picks_.assign(count, 0);
 }
 
@@ -85,16 +86,6 @@ int ParticleSet::bestIndex() const {
   return static_cast<int>(std::max_element(weight.begin(), weight.end()) - weight.begin());
 }
 
-namespace {
-double circularMean(const std::vector<double>& angle, const std::vector<double>& w) {
-  double s = 0.0, c = 0.0;
-  for (size_t i = 0; i < angle.size(); ++i) {
-    s += w[i] * std::sin(angle[i]);
-    c += w[i] * std::cos(angle[i]);
-  }
-  return std::atan2(s, c);
-}
-}  // namespace
 
 CloudMoments ParticleSet::moments(double mode_radius_m) const {
   CloudMoments m;
@@ -117,15 +108,20 @@ CloudMoments ParticleSet::moments(double mode_radius_m) const {
       for (double& v : w) v /= mass;
     }
   }
-  m.yaw = circularMean(yaw, w);
+  // One pass for the trigonometry: the velocity of each particle, and the yaw on the circle.
+  double sin_sum = 0.0, cos_sum = 0.0;
   for (int i = 0; i < n; ++i) {
     if (w[i] == 0.0) continue;
     const double cc = std::cos(climb[i]);
-    const Eigen::Vector3d v(speed[i] * cc * std::cos(track[i]), speed[i] * cc * std::sin(track[i]),
-                            speed[i] * std::sin(climb[i]));
+    velocity_x_[i] = speed[i] * cc * std::cos(track[i]);
+    velocity_y_[i] = speed[i] * cc * std::sin(track[i]);
+    velocity_z_[i] = speed[i] * std::sin(climb[i]);
+    sin_sum += w[i] * std::sin(yaw[i]);
+    cos_sum += w[i] * std::cos(yaw[i]);
     m.position += w[i] * Eigen::Vector3d(x[i], y[i], z[i]);
-    m.velocity += w[i] * v;
+    m.velocity += w[i] * Eigen::Vector3d(velocity_x_[i], velocity_y_[i], velocity_z_[i]);
   }
+  m.yaw = std::atan2(sin_sum, cos_sum);
   Eigen::Matrix4d pose_cov = Eigen::Matrix4d::Zero();
   Eigen::Matrix3d vel_cov = Eigen::Matrix3d::Zero();
   for (int i = 0; i < n; ++i) {
@@ -134,11 +130,7 @@ CloudMoments ParticleSet::moments(double mode_radius_m) const {
     const Eigen::Vector4d d(x[i] - m.position.x(), y[i] - m.position.y(), z[i] - m.position.z(),
                             std::remainder(yaw[i] - m.yaw, 2.0 * 3.14159265358979323846));
     pose_cov.noalias() += w[i] * d * d.transpose();
-    const double cc = std::cos(climb[i]);
-    const Eigen::Vector3d dv =
-        Eigen::Vector3d(speed[i] * cc * std::cos(track[i]), speed[i] * cc * std::sin(track[i]),
-                        speed[i] * std::sin(climb[i])) -
-        m.velocity;
+    const Eigen::Vector3d dv = Eigen::Vector3d(velocity_x_[i], velocity_y_[i], velocity_z_[i]) - m.velocity;
     vel_cov.noalias() += w[i] * dv * dv.transpose();
   }
   m.pose_covariance = pose_cov;

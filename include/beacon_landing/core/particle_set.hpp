@@ -61,6 +61,7 @@ class ParticleSet {
 
   static constexpr int kStateFields = 7;
   mutable std::vector<double> candidate_weight_;
+  mutable std::vector<double> velocity_x_, velocity_y_, velocity_z_;  // scratch of moments()
   std::vector<double> scratch_[kStateFields];
   std::vector<int> picks_;
 };
