@@ -31,10 +31,11 @@ include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${OpenCV_INCLUDE_DIRS})
 
 # One file per layer, in dependency order: core (Eigen + OpenCV only), parameter files,
-# simulator, scorer, ROS layer, tools, tests and benchmarks.
+# simulator, scorer, ROS layer, tools, tests and benchmarks (not in `all`).
 include(cmake/core.cmake)
 include(cmake/params.cmake)
 include(cmake/sim.cmake)
 include(cmake/eval.cmake)
 include(cmake/ros.cmake)
 include(cmake/tests.cmake)
+include(cmake/bench.cmake)
