@@ -1,5 +1,6 @@
 #include "beacon_landing/core/sensor_likelihoods.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "beacon_landing/core/geometry.hpp"
@@ -26,15 +27,17 @@ bool AltimeterLikelihood::accumulate(const RangeSample& range, double roll, doub
   const double inlier_norm = 1.0 / (std::sqrt(2.0 * kPi) * sigma);
   // Outliers spread uniformly over a generous span of ranges.
   const double outlier_density = config_.altimeter_outlier_ratio / std::max(10.0, 4.0 * range.range);
-  const double inlier_ratio = 1.0 - config_.altimeter_outlier_ratio;
+  // Max-mixture: the larger of the inlier and the outlier log-density, which differs from the
+  // true mixture by at most log 2 and costs no exp or log per particle.
+  const double log_inlier = std::log((1.0 - config_.altimeter_outlier_ratio) * inlier_norm);
+  const double log_outlier = std::log(std::max(outlier_density, 1e-300));
+  const double inv_cos = 1.0 / -axis.z();
   const int n = p->size();
   for (int i = 0; i < n; ++i) {
     const double z_then = p->z[i] - p->speed[i] * std::sin(p->climb[i]) * dt_to_frame;
-    const double height = z_then + sensor_height_offset;
-    const double predicted = height / -axis.z();
+    const double predicted = (z_then + sensor_height_offset) * inv_cos;
     const double r = (range.range - predicted) / sigma;
-    const double density = inlier_ratio * inlier_norm * std::exp(-0.5 * r * r) + outlier_density;
-    p->log_weight[i] += std::log(density);
+    p->log_weight[i] += std::max(log_inlier - 0.5 * r * r, log_outlier);
   }
   return true;
 }
@@ -58,11 +61,12 @@ void HeadingLikelihood::accumulate(double measured_yaw_runway, ParticleSet* p) c
   const double inlier_norm = 1.0 / (std::sqrt(2.0 * kPi) * sigma);
   // A hard-iron offset or a nearby motor makes heading outliers common: keep a fat floor.
   constexpr double kOutlierRatio = 0.1;
+  const double log_inlier = std::log((1.0 - kOutlierRatio) * inlier_norm);
+  const double log_outlier = std::log(kOutlierRatio * kUniformHeadingDensity);
   const int n = p->size();
   for (int i = 0; i < n; ++i) {
     const double r = wrapAngle(p->yaw[i] - measured_yaw_runway) / sigma;
-    p->log_weight[i] += std::log((1.0 - kOutlierRatio) * inlier_norm * std::exp(-0.5 * r * r) +
-                                 kOutlierRatio * kUniformHeadingDensity);
+    p->log_weight[i] += std::max(log_inlier - 0.5 * r * r, log_outlier);  // max-mixture, as above
   }
 }
 

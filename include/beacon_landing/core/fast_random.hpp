@@ -1,10 +1,13 @@
 #pragma once
 /*! \file fast_random.hpp
- *  The filter draws ~7 normal deviates per particle per frame; std::normal_distribution over
- *  mt19937 costs several times the whole likelihood. xoshiro256+ with a Box-Muller pair is
- *  statistically ample for a particle filter and an order of magnitude cheaper.
+ *  The filter draws about eleven normal deviates per particle per frame; std::normal_distribution
+ *  over mt19937, or even Box-Muller, costs as much as the whole likelihood. xoshiro256+ and an
+ *  inverse-CDF table give four deviates per 64-bit draw: the distribution is the normal one
+ *  interpolated between 4096 quantiles (tails cut at 3.4 sigma, variance within 1%), which is
+ *  ample for a particle filter's process noise.
  */
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -23,25 +26,25 @@ class FastRandom {
       z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
       s = z ^ (z >> 31);
     }
-    has_spare_ = false;
+    spare_count_ = 0;
   }
 
   /*! Uniform in [0, 1). */
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
 
-  /*! Standard normal deviate. */
+  /*! Standard normal deviate (see the file comment). */
   double gaussian() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
+    if (spare_count_ == 0) {
+      spare_bits_ = next();
+      spare_count_ = 4;
     }
-    constexpr double kTwoPi = 6.283185307179586;
-    const double u1 = 1.0 - uniform();  // (0, 1]: log stays finite
-    const double u2 = uniform();
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    spare_ = r * std::sin(kTwoPi * u2);
-    has_spare_ = true;
-    return r * std::cos(kTwoPi * u2);
+    const std::uint32_t bits = static_cast<std::uint32_t>(spare_bits_ & 0xFFFFu);
+    spare_bits_ >>= 16;
+    --spare_count_;
+    const std::array<float, kQuantiles + 1>& q = quantiles();
+    const std::uint32_t index = bits >> 4;
+    const float fraction = (static_cast<float>(bits & 15u) + 0.5f) * (1.0f / 16.0f);
+    return q[index] + fraction * (q[index + 1] - q[index]);
   }
 
  private:
@@ -59,9 +62,29 @@ class FastRandom {
     return result;
   }
 
+  static constexpr int kQuantiles = 4096;
+
+  /*! Quantiles of the standard normal at (k + 0.5) / (kQuantiles + 1), by bisection on erfc. */
+  static const std::array<float, kQuantiles + 1>& quantiles() {
+    static const std::array<float, kQuantiles + 1> table = [] {
+      std::array<float, kQuantiles + 1> t{};
+      for (int k = 0; k <= kQuantiles; ++k) {
+        const double p = (k + 0.5) / (kQuantiles + 1.0);
+        double lo = -10.0, hi = 10.0;
+        for (int iter = 0; iter < 60; ++iter) {
+          const double mid = 0.5 * (lo + hi);
+          (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+        }
+        t[static_cast<size_t>(k)] = static_cast<float>(0.5 * (lo + hi));
+      }
+      return t;
+    }();
+    return table;
+  }
+
   std::uint64_t state_[4];
-  bool has_spare_ = false;
-  double spare_ = 0.0;
+  std::uint64_t spare_bits_ = 0;
+  int spare_count_ = 0;
 };
 
 }  // namespace beacon_landing
