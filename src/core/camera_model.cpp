@@ -10,6 +10,14 @@ namespace {
 // Cell of the ideal-pixel visibility grid; at 4 px the grid is exact to well under one
 // beacon spacing and costs ~100 kB for a megapixel camera.
 constexpr double kVisibilityCellPx = 4.0;
+// Normalised radius (tan of the angle off axis, squared) past which no lens model is trusted:
+// 10 is 84 degrees off axis.
+constexpr double kMaxNormalizedRadiusSq = 100.0;
+// A border pixel whose undistortion does not map back within this is past the fold of the
+// distortion polynomial and is left out of the ideal image's extent.
+constexpr double kRoundTripTolerancePx = 0.01;
+// The ideal image is kept within this many image sizes of the principal point.
+constexpr double kMaxIdealExtent = 2.0;
 }  // namespace
 
 bool parseDistortionModel(const std::string& name, DistortionModel* model) {
@@ -104,6 +112,9 @@ Eigen::Vector2d CameraModel::undistortNormalized(const Eigen::Vector2d& distorte
   for (int iter = 0; iter < 20; ++iter) {
     const Eigen::Vector2d f = distortNormalized(x) - distorted;
     if (f.squaredNorm() < 1e-24) break;
+    // Beyond the radius where the polynomial folds back there is no inverse; stop before the
+    // iteration runs off (callers check the round trip).
+    if (!(x.squaredNorm() < kMaxNormalizedRadiusSq)) break;
     Eigen::Matrix2d j;
     j.col(0) = (distortNormalized(x + Eigen::Vector2d(kStep, 0.0)) - distortNormalized(x)) / kStep;
     j.col(1) = (distortNormalized(x + Eigen::Vector2d(0.0, kStep)) - distortNormalized(x)) / kStep;
@@ -147,12 +158,23 @@ void CameraModel::buildVisibilityGrid() {
                                          {double(width_), s * height_}};
       for (const auto& b : border) {
         const Eigen::Vector2d ideal = pixelToIdeal(b);
+        if (!ideal.allFinite() || (idealToPixel(ideal) - b).norm() > kRoundTripTolerancePx) continue;
         u_min = std::min(u_min, ideal.x());
         u_max = std::max(u_max, ideal.x());
         v_min = std::min(v_min, ideal.y());
         v_max = std::max(v_max, ideal.y());
       }
     }
+  }
+  // Past the fold an ideal image can reach far out; beacons there are not worth a grid cell.
+  u_min = std::max(u_min, cx() - kMaxIdealExtent * width_);
+  u_max = std::min(u_max, cx() + kMaxIdealExtent * width_);
+  v_min = std::max(v_min, cy() - kMaxIdealExtent * height_);
+  v_max = std::min(v_max, cy() + kMaxIdealExtent * height_);
+  if (!(u_min < u_max && v_min < v_max)) {  // no border pixel inverts: keep the raw image
+    u_min = v_min = 0.0;
+    u_max = width_;
+    v_max = height_;
   }
   grid_origin_u_ = u_min;
   grid_origin_v_ = v_min;
