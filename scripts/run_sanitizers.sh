@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# Builds the workspace with AddressSanitizer + UndefinedBehaviorSanitizer (gcc, RelWithDebInfo)
+# in a separate workspace ($BEACON_LANDING_WS-asan, default <repo>/.ws-asan) and runs the whole
+# test suite there (gtest, rostest, the bag tool), as scripts/run_tests.sh does. Fails on a
+# failing test and on any sanitizer report from a beacon_landing process.
+#
+# How reports are collected: every process of the test run (rostest, roslaunch and the nodelet
+# manager are not instrumented; they load our instrumented libraries) runs with libasan
+# preloaded and writes its reports to $ws/sanitizer/<kind>.<exe>.<pid> (log_path). ASan and
+# UBSan errors always fail. Leak reports fail for our executables and the nodelet manager
+# (which runs our plugin); leaks of python3/cmake/make/sh and other tools started by the run are
+# listed but do not fail (they are not our code). test/fuzz/lsan.supp holds suppressions for
+# third-party leaks inside our processes, each documented.
+#
+# Usage: scripts/run_sanitizers.sh       Ends with "N passed, N failed".
+set -uo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
+ws=${BEACON_LANDING_WS:-$repo/.ws}-asan
+start=$(date +%s)
+mkdir -p "$ws/src"
+ln -sfn "$repo" "$ws/src/beacon_landing"
+san="-fsanitize=address,undefined -fno-omit-frame-pointer"
+cd "$ws"
+echo "run_sanitizers: building $ws (ASan+UBSan, RelWithDebInfo, -j2)"
+catkin_make -j2 all tests -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
+  -DCMAKE_CXX_FLAGS="$san" -DCMAKE_C_FLAGS="$san" \
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+  -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
+  -DCMAKE_MODULE_LINKER_FLAGS="-fsanitize=address,undefined" > "$ws/build.log" 2>&1 ||
+  { tail -n 60 "$ws/build.log"; echo "run_sanitizers: build failed (log $ws/build.log)"; echo "0 passed, 1 failed"; exit 1; }
+built=$(date +%s)
+echo "run_sanitizers: build took $((built - start)) s"
+
+set +u
+# shellcheck disable=SC1091
+. "$ws/devel/setup.bash"
+set -u
+export PATH=/usr/bin:/bin:$PATH
+reports=$ws/sanitizer
+rm -rf "$reports" "$ws/build/test_results/beacon_landing"
+mkdir -p "$reports"
+export ROS_LOG_DIR=$ws/ros_log
+# A master port of our own so that parallel runs on the machine do not meet.
+export ROS_MASTER_URI=${ROS_MASTER_URI_ASAN:-http://127.0.0.1:11391}
+libasan=$(gcc -print-file-name=libasan.so)
+# The test drivers (python, make) must not fail on their own leaks: leak reports exit 0 and are
+# judged below from the files; ASan/UBSan errors abort the process that hit them.
+san_env=(
+  LD_PRELOAD="$libasan"
+  ASAN_OPTIONS="detect_leaks=1:log_path=$reports/asan:log_exe_name=1:halt_on_error=1:detect_odr_violation=0"
+  LSAN_OPTIONS="suppressions=$repo/test/fuzz/lsan.supp:exitcode=0:print_suppressions=0"
+  UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$reports/ubsan:log_exe_name=1"
+)
+# Everything is built above without the preload; make only re-checks and runs the tests here.
+cd "$ws/build" && env "${san_env[@]}" make run_tests_beacon_landing -j1 > "$ws/test.log" 2>&1
+grep -E "^\[ *(RUN|OK|FAILED|PASSED) *\]|FAILURE|Failure|rostest" "$ws/test.log" | grep -vE "^\[ +RUN" | tail -n 40
+finished=$(date +%s)
+echo "run_sanitizers: tests took $((finished - built)) s, total $((finished - start)) s"
+
+/usr/bin/python3 - "$ws/build/test_results/beacon_landing" "$reports" <<'PY'
+import glob, os, re, sys, xml.etree.ElementTree as ET
+results, reports = sys.argv[1], sys.argv[2]
+tests = failed = 0
+paths = sorted(glob.glob(results + "/**/*.xml", recursive=True))
+names = {os.path.basename(p) for p in paths}
+def counted(path):  # as scripts/run_tests.sh: rostest summaries only when the node left no cases
+    base = os.path.basename(path)
+    if base.startswith("rostest-test_ros_"):
+        return "rosunit-" + base[len("rostest-test_ros_"):] not in names
+    return True
+for path in filter(counted, paths):
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError:
+        print(f"unreadable result file {path}"); failed += 1; continue
+    for s in ([root] if root.tag == "testsuite" else root.findall("testsuite")):
+        n = int(s.get("tests", 0)); f = int(s.get("failures", 0)) + int(s.get("errors", 0))
+        tests += n; failed += f
+        if f: print(f"FAILED in {path}: {f} of {n}")
+if tests == 0:
+    print("no test results found"); failed += 1
+# Sanitizer reports: <kind>.<exe>.<pid>
+foreign = re.compile(r"^(python3(\.\d+)?|cmake|make|gmake|sh|bash|dash|rospack|rosversion|catkin_find|"
+                     r"ctest|env|sed|grep|cat|ls|uname|ps|rosmaster|rosout)$")
+ours_failed = 0
+ignored = []
+for path in sorted(glob.glob(reports + "/*")):
+    base = os.path.basename(path)
+    kind, _, rest = base.partition(".")
+    exe = rest.rsplit(".", 1)[0]
+    text = open(path, errors="replace").read()
+    leak_only = "ERROR: LeakSanitizer" in text and "ERROR: AddressSanitizer" not in text and "runtime error" not in text
+    if leak_only and foreign.match(exe) and "beacon_landing" not in text:
+        ignored.append(exe); continue
+    ours_failed += 1
+    print(f"SANITIZER REPORT {path}:")
+    print("\n".join(text.splitlines()[:40]))
+if ignored:
+    print(f"ignored leak reports of {len(ignored)} non-project processes: {sorted(set(ignored))}")
+print(f"sanitizer reports from project processes: {ours_failed}")
+failed += ours_failed
+print(f"{max(tests - failed, 0)} passed, {failed} failed")
+sys.exit(1 if failed else 0)
+PY

@@ -1,0 +1,73 @@
+#!/usr/bin/python3
+"""Soak report for scripts/soak.sh: memory curve of the nodelet manager and unexpected log lines.
+
+Pass: the manager lived to the end, its RSS grew by less than --max-growth-mb (default 1 MB) from
+the end of the first bag loop to the end, and the launch output holds no WARN/ERROR line other
+than the expected time-jump resets of a looping bag.
+"""
+import argparse
+import csv
+import re
+import sys
+
+p = argparse.ArgumentParser()
+p.add_argument("--rss", required=True)
+p.add_argument("--log", required=True)
+p.add_argument("--bag-seconds", type=float, required=True)
+p.add_argument("--manager-alive", type=int, default=1)
+p.add_argument("--max-growth-mb", type=float, default=1.0)
+p.add_argument("--ros-log-dir", default="")
+a = p.parse_args()
+
+rows = [(float(r["t_s"]), int(r["rss_kb"])) for r in csv.DictReader(open(a.rss)) if r["rss_kb"]]
+if len(rows) < 3:
+    print("soak: too few memory samples")
+    print("0 passed, 1 failed")
+    sys.exit(1)
+# "After the first loop": the first sample at least one bag length (+2 s for start-up) in.
+first_loop = next((r for r in rows if r[0] >= a.bag_seconds + 2.0), rows[-1])
+start, end = rows[0], rows[-1]
+peak = max(rows, key=lambda r: r[1])
+growth_mb = (end[1] - first_loop[1]) / 1024.0
+loops = end[0] / a.bag_seconds if a.bag_seconds > 0 else 0
+print(f"soak: {len(rows)} samples over {end[0]:.0f} s (~{loops:.0f} loops of {a.bag_seconds:.1f} s)")
+print(f"  RSS start            {start[1] / 1024:8.1f} MB  (t={start[0]:.0f} s)")
+print(f"  RSS after first loop {first_loop[1] / 1024:8.1f} MB  (t={first_loop[0]:.0f} s)")
+print(f"  RSS end              {end[1] / 1024:8.1f} MB  (t={end[0]:.0f} s)")
+print(f"  RSS peak             {peak[1] / 1024:8.1f} MB  (t={peak[0]:.0f} s)")
+print(f"  growth after first loop: {growth_mb:+.2f} MB (limit {a.max_growth_mb} MB)")
+# A coarse curve: one sample per tenth of the run.
+step = max(1, len(rows) // 10)
+print("  curve (t s: MB): " + ", ".join(f"{t:.0f}: {kb / 1024:.1f}" for t, kb in rows[::step]))
+
+# Expected on a looping bag: the pipeline's reset and tf2_ros's own buffer clear at each jump.
+expected = re.compile(r"time jumped back by .* estimator reset|Detected jump back in time of .* Clearing TF buffer")
+ansi = re.compile(r"\x1b\[[0-9;]*m|\x1b\][^\x07\n]*(\x07|$)|\]2;.*$")
+noise = re.compile(r"^(\.\.\. logging to|Checking log directory|started roslaunch server|SUMMARY|=+$|PARAMETERS|NODES|"
+                   r"ROS_MASTER_URI|process\[|setting /run_id|auto-starting|Done checking log|Press Ctrl-C|"
+                   r"\[ INFO\]|shutting down processing monitor|\.\.\. shutting down|\[.*\] killing on exit|"
+                   r"all processes on machine have died|done$|\s*\*|\s*/\s*$|\s+\w+ \(\w+/\w+\)$|\s*$)")
+resets = 0
+unexpected = {}
+for raw in open(a.log, errors="replace"):
+    line = ansi.sub("", raw.rstrip("\n")).strip("\r")
+    if expected.search(line):
+        resets += 1
+        continue
+    if noise.match(line) and "WARN" not in line and "ERROR" not in line:
+        continue
+    # Group by wording: drop the [ WARN] [wall, sim] stamps and numbers.
+    key = re.sub(r"\[ *\w+\] \[[0-9., ]+\]: ", "", line)
+    key = re.sub(r"[-+]?\d+(\.\d+)?", "N", key)[:160]
+    unexpected.setdefault(key, [0, line])[0] += 1
+print(f"  expected time-jump lines (pipeline resets + tf2 buffer clears): {resets}")
+total = sum(v[0] for v in unexpected.values())
+print(f"  other log lines: {total} ({len(unexpected)} kinds)")
+for key, (count, first) in sorted(unexpected.items(), key=lambda kv: -kv[1][0])[:25]:
+    print(f"    {count:5d} x  {first[:220]}")
+ok = a.manager_alive == 1 and growth_mb < a.max_growth_mb and total == 0
+if not a.manager_alive:
+    print("soak: the nodelet manager died")
+print(f"soak: {'PASS' if ok else 'FAIL'}")
+print("1 passed, 0 failed" if ok else "0 passed, 1 failed")
+sys.exit(0 if ok else 1)
