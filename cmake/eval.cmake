@@ -4,7 +4,8 @@ add_library(beacon_landing_eval
   src/eval/trajectory.cpp
   src/eval/accuracy_report.cpp
   src/eval/report_render.cpp
-  src/eval/frame_csv.cpp)
+  src/eval/frame_csv.cpp
+  src/eval/cramer_rao.cpp)
 target_compile_options(beacon_landing_eval PRIVATE ${BEACON_LANDING_WARNINGS})
 target_link_libraries(beacon_landing_eval beacon_landing_core)
 install(TARGETS beacon_landing_eval
@@ -14,9 +15,18 @@ install(TARGETS beacon_landing_eval
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_eval_scorer
     test/eval/test_trajectory.cpp
-    test/eval/test_accuracy_report.cpp)
+    test/eval/test_accuracy_report.cpp
+    test/eval/test_cramer_rao.cpp)
   target_compile_options(test_eval_scorer PRIVATE ${BEACON_LANDING_WARNINGS})
   target_link_libraries(test_eval_scorer beacon_landing_eval gtest_main)
+
+  # Measures the detector's centroid noise on the simulator's default scenario (the sigma of the
+  # Cramer-Rao bound) and checks it against kMeasuredCentroidSigmaPx. Prints the per-range table.
+  catkin_add_gtest(test_centroid_noise test/eval/test_centroid_noise.cpp TIMEOUT 300)
+  target_compile_options(test_centroid_noise PRIVATE ${BEACON_LANDING_WARNINGS})
+  target_link_libraries(test_centroid_noise beacon_landing_eval beacon_landing_sim gtest_main)
+  target_compile_definitions(test_centroid_noise PRIVATE
+    DEFAULT_SCENARIO="${PROJECT_SOURCE_DIR}/config/scenarios/default.yaml")
 endif()
 
 # The offline bag tool: the nodelet's pipeline driven from a bag, scored by the library above.
@@ -43,9 +53,19 @@ if(CATKIN_ENABLE_TESTING)
     CI_SCENARIO="${PROJECT_SOURCE_DIR}/config/scenarios/ci_short.yaml"
     BAG_EVAL_CI_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_bag_eval_ci")
   add_dependencies(test_bag_eval_ci landing_bag_eval)
+  # The reduced multi-seed evaluation (scripts/evaluate_accuracy.sh --quick --check loose).
+  catkin_add_gtest(test_accuracy_quick test/eval/test_accuracy_quick.cpp TIMEOUT 240)
+  target_compile_options(test_accuracy_quick PRIVATE ${BEACON_LANDING_WARNINGS})
+  target_link_libraries(test_accuracy_quick gtest_main)
+  target_compile_definitions(test_accuracy_quick PRIVATE
+    EVALUATE_ACCURACY_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/evaluate_accuracy.sh"
+    LANDING_BIN_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}"
+    ACCURACY_QUICK_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_accuracy_quick")
+  add_dependencies(test_accuracy_quick landing_bag_eval)
   function(beacon_landing_ci_needs_simulator)
     if(TARGET landing_sim_bag)
       add_dependencies(test_bag_eval_ci landing_sim_bag)
+      add_dependencies(test_accuracy_quick landing_sim_bag)
     endif()
   endfunction()
   cmake_language(DEFER CALL beacon_landing_ci_needs_simulator)

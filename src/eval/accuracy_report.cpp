@@ -56,6 +56,7 @@ BandStats scoreBand(const DistanceBand& band, const std::vector<ScoredFrame>& fr
   stats.band = band;
   RmsAccumulator position_rms;
   RmsAccumulator bound_rms;
+  RmsAccumulator error_with_bound_rms;
   for (const ScoredFrame& frame : frames) {
     if (!band.contains(frame.error.true_distance_m)) continue;
     const double position_error = magnitude(frame.error.position_error_m.norm());
@@ -66,13 +67,17 @@ BandStats scoreBand(const DistanceBand& band, const std::vector<ScoredFrame>& fr
     stats.max_abs_yaw_error_deg =
         std::max(stats.max_abs_yaw_error_deg, radToDeg(magnitude(frame.error.attitude_error_rad.z())));
     position_rms.add(position_error);
-    if (frame.estimate.position_bound_m) bound_rms.add(*frame.estimate.position_bound_m);
+    if (frame.estimate.position_bound_m) {
+      bound_rms.add(*frame.estimate.position_bound_m);
+      error_with_bound_rms.add(position_error);
+    }
     addToThreeSigma(frame, &stats.three_sigma);
   }
   stats.frames = position_rms.count();
   stats.rms_position_error_m = position_rms.rms();
   stats.bound_frames = bound_rms.count();
   stats.rms_position_bound_m = bound_rms.rms();
+  stats.rms_position_error_bound_frames_m = error_with_bound_rms.rms();
   return stats;
 }
 

@@ -32,11 +32,13 @@ std::string bandRow(const BandStats& stats) {
   const std::string paper =
       format("| %7.2f m %6.1f deg", stats.band.paper_max_position_m, stats.band.paper_max_orientation_deg);
   if (stats.frames == 0) {
-    return format("%-14s %6d   %-64s %s\n", label.c_str(), 0, "(no frames in this band)", paper.c_str());
+    return format("%-14s %6d   %-71s %s\n", label.c_str(), 0, "(no frames in this band)", paper.c_str());
   }
   const std::string bound = stats.bound_frames > 0 ? format("%.3f", stats.rms_position_bound_m) : "-";
-  return format("%-14s %6d %8.3f %8.3f %9s %9.3f %9.3f %9.2f %9s %s\n", label.c_str(), stats.frames,
-                stats.max_position_error_m, stats.rms_position_error_m, bound.c_str(),
+  const std::optional<double> ratio = stats.errorToBoundRatio();
+  const std::string ratio_text = ratio ? format("%.1f", *ratio) : "-";
+  return format("%-14s %6d %8.3f %8.3f %9s %6s %9.3f %9.3f %9.2f %9s %s\n", label.c_str(), stats.frames,
+                stats.max_position_error_m, stats.rms_position_error_m, bound.c_str(), ratio_text.c_str(),
                 stats.max_horizontal_error_m, stats.max_vertical_error_m, stats.max_abs_yaw_error_deg,
                 percent(stats.three_sigma.allAxesFraction()).c_str(), paper.c_str());
 }
@@ -97,10 +99,10 @@ std::string renderTable(const AccuracyReport& report) {
                              : "No ground truth: accuracy not scored.\n";
     return text + frameSummary(report);
   }
-  text += format("%-14s %6s %8s %8s %9s %9s %9s %9s %9s | %-18s\n", "", "", "", "", "RMS", "max", "max",
-                 "max |yaw|", "3-sigma", "paper Table 1");
-  text += format("%-14s %6s %8s %8s %9s %9s %9s %9s %9s | %9s %8s\n", "band (true)", "frames", "max [m]",
-                 "RMS [m]", "bound [m]", "horiz [m]", "vert [m]", "err [deg]", "all axes", "position",
+  text += format("%-14s %6s %8s %8s %9s %6s %9s %9s %9s %9s | %-18s\n", "", "", "", "", "RMS CRLB", "RMS/", "max",
+                 "max", "max |yaw|", "3-sigma", "paper Table 1");
+  text += format("%-14s %6s %8s %8s %9s %6s %9s %9s %9s %9s | %9s %8s\n", "band (true)", "frames", "max [m]",
+                 "RMS [m]", "bound [m]", "bound", "horiz [m]", "vert [m]", "err [deg]", "all axes", "position",
                  "orient.");
   for (const BandStats& band : report.bands) text += bandRow(band);
   text += format("All scored frames: position error max %.3f m, RMS %.3f m\n", report.max_position_error_m,
@@ -160,7 +162,11 @@ std::string renderKeyValues(const AccuracyReport& report) {
     out.add(prefix + ".max_vertical_m", band.max_vertical_error_m);
     out.add(prefix + ".max_abs_yaw_deg", band.max_abs_yaw_error_deg);
     out.add(prefix + ".bound_frames", band.bound_frames);
-    if (band.bound_frames > 0) out.add(prefix + ".rms_bound_m", band.rms_position_bound_m);
+    if (band.bound_frames > 0) {
+      out.add(prefix + ".rms_bound_m", band.rms_position_bound_m);
+      out.add(prefix + ".rms_position_bound_frames_m", band.rms_position_error_bound_frames_m);
+    }
+    out.addFraction(prefix + ".rms_to_bound_ratio", band.errorToBoundRatio());
     out.addThreeSigma(prefix + ".within_3sigma", band.three_sigma);
   }
   return out.str();

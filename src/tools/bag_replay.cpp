@@ -43,8 +43,9 @@ struct PendingFrame {
 /*! Re-sorts messages by header stamp within a window and hands them to the pipeline. */
 class StampOrderedPlayer {
  public:
-  StampOrderedPlayer(double reorder_window_s, EstimatorPipeline* pipeline, ReplayResult* result)
-      : reorder_window_(reorder_window_s), pipeline_(pipeline), result_(result) {}
+  StampOrderedPlayer(double reorder_window_s, EstimatorPipeline* pipeline, ReplayResult* result,
+                     const FrameHook& on_frame)
+      : reorder_window_(reorder_window_s), pipeline_(pipeline), result_(result), on_frame_(on_frame) {}
 
   /*! Queues a message read at \p bag_time and plays everything stamped a window before it. */
   void push(const ros::Time& stamp, SensorMessage message, const ros::Time& bag_time) {
@@ -91,6 +92,7 @@ class StampOrderedPlayer {
         eval::EstimateSample estimate;
         if (pipeline_->onImage(*image, *frame.info, &estimate.result)) {
           ++result_->counts.images_processed;
+          if (on_frame_) on_frame_(*pipeline_, &estimate);
           result_->estimates.push_back(estimate);
         }
       }
@@ -109,6 +111,7 @@ class StampOrderedPlayer {
   const double reorder_window_;
   EstimatorPipeline* const pipeline_;
   ReplayResult* const result_;
+  const FrameHook on_frame_;
   std::priority_queue<QueuedMessage, std::vector<QueuedMessage>, LaterFirst> queue_;
   unsigned long next_sequence_ = 0;
   std::map<ros::Time, PendingFrame> frames_;
@@ -147,10 +150,10 @@ std::shared_ptr<tf2::BufferCore> loadTransforms(const rosbag::Bag& bag, unsigned
 }
 
 ReplayResult replayBag(const rosbag::Bag& bag, const BagTopics& topics, double reorder_window_s,
-                       EstimatorPipeline* pipeline) {
+                       EstimatorPipeline* pipeline, const FrameHook& on_frame) {
   ReplayResult result;
   ReplayCounts& counts = result.counts;
-  StampOrderedPlayer player(reorder_window_s, pipeline, &result);
+  StampOrderedPlayer player(reorder_window_s, pipeline, &result, on_frame);
   rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{
                                    topics.image, topics.info, topics.imu, topics.range,
                                    topics.magnetometer, topics.truth}));
@@ -178,6 +181,16 @@ ReplayResult replayBag(const rosbag::Bag& bag, const BagTopics& topics, double r
   }
   player.finish();
   return result;
+}
+
+std::vector<geometry_msgs::PoseStamped> readTruth(const rosbag::Bag& bag, const std::string& topic) {
+  std::vector<geometry_msgs::PoseStamped> poses;
+  rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{topic}));
+  for (const rosbag::MessageInstance& instance : view) {
+    const geometry_msgs::PoseStamped::ConstPtr pose = instance.instantiate<geometry_msgs::PoseStamped>();
+    if (pose) poses.push_back(*pose);
+  }
+  return poses;
 }
 
 }  // namespace tools

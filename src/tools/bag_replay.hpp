@@ -8,6 +8,7 @@
 #include <rosbag/bag.h>
 #include <tf2/buffer_core.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -57,8 +58,16 @@ std::shared_ptr<tf2::BufferCore> loadTransforms(const rosbag::Bag& bag, unsigned
  *  order and re-sorted within \p reorder_window_s, so messages stamped up to that long before
  *  they were recorded still arrive in order. An image goes in with the latest camera_info of
  *  exactly its stamp, whether that info was recorded before or after it. */
+/*! Called after each processed frame, while the estimator still holds that frame's camera and
+ *  detections (landing_bag_eval computes the frame's Cramer-Rao bound there). */
+using FrameHook = std::function<void(const EstimatorPipeline& pipeline, eval::EstimateSample* estimate)>;
+
 ReplayResult replayBag(const rosbag::Bag& bag, const BagTopics& topics, double reorder_window_s,
-                       EstimatorPipeline* pipeline);
+                       EstimatorPipeline* pipeline, const FrameHook& on_frame = FrameHook());
+
+/*! Only the ground-truth poses of \p topic, in bag order (read before the replay so that the
+ *  frame hook can use them). */
+std::vector<geometry_msgs::PoseStamped> readTruth(const rosbag::Bag& bag, const std::string& topic);
 
 }  // namespace tools
 }  // namespace beacon_landing

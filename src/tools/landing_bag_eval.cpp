@@ -9,11 +9,14 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "bag_outputs.hpp"
 #include "bag_replay.hpp"
+#include "beacon_landing/core/geometry.hpp"
 #include "beacon_landing/eval/accuracy_report.hpp"
+#include "beacon_landing/eval/cramer_rao.hpp"
 #include "beacon_landing/params/config_loader.hpp"
 #include "beacon_landing/params/yaml_parameter_reader.hpp"
 #include "beacon_landing/ros/message_adapters.hpp"
@@ -36,7 +39,16 @@ constexpr const char* kUsage =
     "  --output-bag FILE estimates on /landing_estimator/pose and the truth\n"
     "  --reorder-s S     messages stamped up to S seconds before they were recorded are still\n"
     "                    played in stamp order (default 0.5)\n"
-    "  --quiet           no per-message log lines (rejections, notices); the report is printed\n";
+    "  --quiet           no per-message log lines (rejections, notices); the report is printed\n"
+    "Cramer-Rao bound per frame (eval/cramer_rao.hpp), from the truth pose, the camera_info and the\n"
+    "camera's tf of that frame:\n"
+    "  --centroid-sigma-px S  detector centroid noise per axis (default 0.08, measured on the\n"
+    "                    simulator's default scenario by test/eval/test_centroid_noise.cpp)\n"
+    "  --attitude-prior-deg D roll/pitch prior sigma (default: the params' filter/attitude_sigma_deg;\n"
+    "                    0: attitude known, inf: free)\n"
+    "  --bound-beacons M detected (default): beacons in front, inside the image and with a detection\n"
+    "                    within 3 px of their true projection (dead or undetectable beacons are not\n"
+    "                    visible); all: every beacon in front and inside the image; none: no bound\n";
 
 /*! Rejections print their first few occurrences per reason, then stay quiet until the summary. */
 class RateLimitedLog {
@@ -69,7 +81,21 @@ struct ToolOptions {
   OutputPaths outputs;
   double reorder_window_s = 0.5;
   bool quiet = false;
+  double centroid_sigma_px = eval::kMeasuredCentroidSigmaPx;
+  std::optional<double> attitude_prior_deg;  // empty: the params' filter/attitude_sigma_deg
+  std::string bound_beacons = "detected";
 };
+
+/*! A number option's value, or false for text that is not a number (inf is one). */
+bool parseNumber(const std::string& value, double* number) {
+  try {
+    size_t used = 0;
+    *number = std::stod(value, &used);
+    return used == value.size() && !std::isnan(*number);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
 
 /*! False with a message for an unknown option, a missing value or a missing required option. */
 bool parseOptions(int argc, char** argv, ToolOptions* options, std::string* error) {
@@ -85,6 +111,7 @@ bool parseOptions(int argc, char** argv, ToolOptions* options, std::string* erro
       {"--csv", &options->outputs.csv},
       {"--report", &options->outputs.report},
       {"--output-bag", &options->outputs.bag},
+      {"--bound-beacons", &options->bound_beacons},
   };
   for (int i = 1; i < argc; ++i) {
     const std::string option = argv[i];
@@ -114,10 +141,27 @@ bool parseOptions(int argc, char** argv, ToolOptions* options, std::string* erro
         *error = "--reorder-s needs a number of seconds >= 0, not '" + value + "'";
         return false;
       }
+    } else if (option == "--centroid-sigma-px") {
+      if (!parseNumber(value, &options->centroid_sigma_px) || !(options->centroid_sigma_px > 0.0) ||
+          !std::isfinite(options->centroid_sigma_px)) {
+        *error = "--centroid-sigma-px needs a number of pixels > 0, not '" + value + "'";
+        return false;
+      }
+    } else if (option == "--attitude-prior-deg") {
+      double prior = 0.0;
+      if (!parseNumber(value, &prior) || prior < 0.0) {
+        *error = "--attitude-prior-deg needs degrees >= 0 (or inf), not '" + value + "'";
+        return false;
+      }
+      options->attitude_prior_deg = prior;
     } else {
       *error = "unknown option " + option;
       return false;
     }
+  }
+  if (options->bound_beacons != "detected" && options->bound_beacons != "all" && options->bound_beacons != "none") {
+    *error = "--bound-beacons is detected, all or none, not '" + options->bound_beacons + "'";
+    return false;
   }
   if (options->bag_path.empty() || options->params_path.empty()) {
     *error = "--bag and --params are required";
@@ -153,6 +197,58 @@ eval::TruthTrajectory truthTrajectory(const std::vector<geometry_msgs::PoseStamp
   return eval::TruthTrajectory(std::move(samples));
 }
 
+/*! Fills each frame's Cramer-Rao bound from the truth at its stamp and the estimator's camera. */
+class BoundHook {
+ public:
+  BoundHook(const ToolOptions& options, const EstimatorConfig& config, const eval::TruthTrajectory& truth)
+      : truth_(truth), only_detected_(options.bound_beacons == "detected") {
+    bound_options_.centroid_sigma_px = options.centroid_sigma_px;
+    const double prior_deg = options.attitude_prior_deg ? *options.attitude_prior_deg : config.filter.attitude_sigma_deg;
+    bound_options_.attitude_prior_sigma_rad = degToRad(prior_deg);
+    for (const Eigen::Vector2d& b : config.runway.beacons) layout_.emplace_back(b.x(), b.y(), 0.0);
+  }
+
+  void operator()(const EstimatorPipeline& pipeline, eval::EstimateSample* estimate) {
+    const LandingEstimator& estimator = pipeline.estimator();
+    if (!estimator.hasCamera()) return;
+    const std::optional<eval::TruthSample> truth = truth_.at(estimate->result.stamp);
+    if (!truth) return;
+    const CameraModel& camera = estimator.camera();
+    const Eigen::Isometry3d& base_to_camera = estimator.baseToCamera();
+    const std::vector<Eigen::Vector3d>* beacons = &layout_;
+    if (only_detected_) {
+      Eigen::Isometry3d runway_from_base = Eigen::Isometry3d::Identity();
+      runway_from_base.linear() = truth->orientation.normalized().toRotationMatrix();
+      runway_from_base.translation() = truth->position;
+      const Eigen::Isometry3d camera_from_runway = (runway_from_base * base_to_camera).inverse();
+      seen_.clear();
+      for (const Eigen::Vector3d& beacon : layout_) {
+        const Eigen::Vector3d p = camera_from_runway * beacon;
+        if (p.z() <= 1e-3) continue;
+        const Eigen::Vector2d pixel = camera.projectToPixel(p);
+        for (const Detection& d : estimator.lastDetections()) {
+          if ((Eigen::Vector2d(d.u, d.v) - pixel).squaredNorm() <= kDetectedRadiusPx * kDetectedRadiusPx) {
+            seen_.push_back(beacon);
+            break;
+          }
+        }
+      }
+      beacons = &seen_;
+    }
+    estimate->position_bound_m =
+        eval::cramerRaoBound(camera, base_to_camera, truth->position, truth->orientation, *beacons, bound_options_)
+            .position_m;
+  }
+
+ private:
+  static constexpr double kDetectedRadiusPx = 3.0;
+  const eval::TruthTrajectory& truth_;
+  const bool only_detected_;
+  eval::CramerRaoOptions bound_options_;
+  std::vector<Eigen::Vector3d> layout_;
+  std::vector<Eigen::Vector3d> seen_;
+};
+
 int run(const ToolOptions& options) {
   EstimatorConfig config;
   PipelineOptions pipeline_options;
@@ -180,13 +276,17 @@ int run(const ToolOptions& options) {
   pipeline.setNoticeHandler(
       [&log](const std::string& input, const std::string& text) { log.notice(input, text); });
 
+  // The truth first, so that each frame's bound is computed while the estimator holds its camera.
+  const eval::TruthTrajectory truth =
+      truthTrajectory(readTruth(bag, options.topics.truth), pipeline_options.runway_frame);
+  FrameHook on_frame;
+  if (options.bound_beacons != "none") on_frame = BoundHook(options, config, truth);
+
   const auto wall_start = std::chrono::steady_clock::now();
-  ReplayResult replay = replayBag(bag, options.topics, options.reorder_window_s, &pipeline);
+  ReplayResult replay = replayBag(bag, options.topics, options.reorder_window_s, &pipeline, on_frame);
   const double wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   replay.counts.transforms = transforms;
-
-  const eval::TruthTrajectory truth = truthTrajectory(replay.truth, pipeline_options.runway_frame);
   const eval::AccuracyReport report = eval::computeAccuracyReport(replay.estimates, truth);
   const ReplaySummary summary{replay.counts, pipeline.rejections(), pipeline.timeJumpResets(), wall_time_s};
 

@@ -262,6 +262,13 @@ TEST(AccuracyReport, RendersTheKnownNumbers) {
   EXPECT_DOUBLE_EQ(std::stod(values.at("band.100.max_abs_yaw_deg")), 0.5);
   EXPECT_NEAR(std::stod(values.at("band.100.rms_bound_m")), std::sqrt(0.125), 1e-8);
   EXPECT_EQ(values.count("band.500.rms_bound_m"), 0u);
+  // The ratio compares the error and the bound over the same frames (those with a bound).
+  const BandStats& hundred = band(report, 100);
+  ASSERT_TRUE(hundred.errorToBoundRatio());
+  EXPECT_NEAR(*hundred.errorToBoundRatio(), hundred.rms_position_error_bound_frames_m / std::sqrt(0.125), 1e-12);
+  EXPECT_NEAR(std::stod(values.at("band.100.rms_to_bound_ratio")), *hundred.errorToBoundRatio(), 1e-8);
+  EXPECT_EQ(values.count("band.500.rms_to_bound_ratio"), 0u);
+  EXPECT_FALSE(band(report, 500).errorToBoundRatio());
   EXPECT_NEAR(std::stod(values.at("within_3sigma.all")), 10.0 / 12.0, 1e-8);
   EXPECT_DOUBLE_EQ(std::stod(values.at("band.10.paper_max_position_m")), 0.15);
 

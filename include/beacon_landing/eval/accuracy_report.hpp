@@ -55,6 +55,13 @@ struct BandStats {
   /*! Frames of the band that carry a Cramer-Rao bound, and the RMS of those bounds. */
   int bound_frames = 0;
   double rms_position_bound_m = 0.0;
+  /*! RMS position error over the same frames (those with a bound): the numerator of the ratio. */
+  double rms_position_error_bound_frames_m = 0.0;
+  /*! rms_position_error_bound_frames_m / rms_position_bound_m; empty without bound frames. */
+  std::optional<double> errorToBoundRatio() const {
+    if (bound_frames == 0 || !(rms_position_bound_m > 0.0)) return std::nullopt;
+    return rms_position_error_bound_frames_m / rms_position_bound_m;
+  }
   ThreeSigmaStats three_sigma;  // tracked frames of the band
 };
 
