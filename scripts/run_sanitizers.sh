@@ -59,28 +59,12 @@ grep -E "^\[ *(RUN|OK|FAILED|PASSED) *\]|FAILURE|Failure|rostest" "$ws/test.log"
 finished=$(date +%s)
 echo "run_sanitizers: tests took $((finished - built)) s, total $((finished - start)) s"
 
-/usr/bin/python3 - "$ws/build/test_results/beacon_landing" "$reports" <<'PY'
-import glob, os, re, sys, xml.etree.ElementTree as ET
+/usr/bin/python3 - "$ws/build/test_results/beacon_landing" "$reports" "$repo/scripts" <<'PY'
+import glob, os, re, sys
+sys.path.insert(0, sys.argv[3])
+from count_test_results import count, summary
 results, reports = sys.argv[1], sys.argv[2]
-tests = failed = 0
-paths = sorted(glob.glob(results + "/**/*.xml", recursive=True))
-names = {os.path.basename(p) for p in paths}
-def counted(path):  # as scripts/run_tests.sh: rostest summaries only when the node left no cases
-    base = os.path.basename(path)
-    if base.startswith("rostest-test_ros_"):
-        return "rosunit-" + base[len("rostest-test_ros_"):] not in names
-    return True
-for path in filter(counted, paths):
-    try:
-        root = ET.parse(path).getroot()
-    except ET.ParseError:
-        print(f"unreadable result file {path}"); failed += 1; continue
-    for s in ([root] if root.tag == "testsuite" else root.findall("testsuite")):
-        n = int(s.get("tests", 0)); f = int(s.get("failures", 0)) + int(s.get("errors", 0))
-        tests += n; failed += f
-        if f: print(f"FAILED in {path}: {f} of {n}")
-if tests == 0:
-    print("no test results found"); failed += 1
+tests, failed = count(results)
 # Sanitizer reports: <kind>.<exe>.<pid>
 foreign = re.compile(r"^(python3(\.\d+)?|cmake|make|gmake|sh|bash|dash|rospack|rosversion|catkin_find|"
                      r"ctest|env|sed|grep|cat|ls|uname|ps|rosmaster|rosout)$")
@@ -101,6 +85,6 @@ if ignored:
     print(f"ignored leak reports of {len(ignored)} non-project processes: {sorted(set(ignored))}")
 print(f"sanitizer reports from project processes: {ours_failed}")
 failed += ours_failed
-print(f"{max(tests - failed, 0)} passed, {failed} failed")
+print(summary(tests, failed))
 sys.exit(1 if failed else 0)
 PY

@@ -18,30 +18,4 @@ results=$ws/build/test_results/beacon_landing
 rm -rf "$results"
 cd "$ws" && catkin_make run_tests_beacon_landing -j1 > "$ws/test.log" 2>&1
 grep -E "^\[ *(RUN|OK|FAILED|PASSED) *\]|FAILURE|Failure|rostest" "$ws/test.log" | grep -vE "^\[ +RUN" | tail -n 80
-/usr/bin/python3 - "$results" <<'PY'
-import glob, os, sys, xml.etree.ElementTree as ET
-tests = failed = 0
-paths = sorted(glob.glob(sys.argv[1] + "/**/*.xml", recursive=True))
-# rostest writes its summary (rostest-test_ros_X.xml) and the test node's own cases
-# (rosunit-X.xml); count the cases once, and the summary only if the node left no cases.
-names = {os.path.basename(p) for p in paths}
-def counted(path):
-    base = os.path.basename(path)
-    if base.startswith("rostest-test_ros_"):
-        return "rosunit-" + base[len("rostest-test_ros_"):] not in names
-    return True
-for path in filter(counted, paths):
-    try:
-        root = ET.parse(path).getroot()
-    except ET.ParseError:
-        print(f"unreadable result file {path}"); failed += 1; continue
-    suites = [root] if root.tag == "testsuite" else root.findall("testsuite")
-    for s in suites:
-        n = int(s.get("tests", 0)); f = int(s.get("failures", 0)) + int(s.get("errors", 0))
-        tests += n; failed += f
-        if f: print(f"FAILED in {path}: {f} of {n}")
-if tests == 0:
-    print("no test results found"); failed += 1
-print(f"{tests - min(failed, tests)} passed, {failed} failed")
-sys.exit(1 if failed else 0)
-PY
+/usr/bin/python3 "$repo/scripts/count_test_results.py" "$results"
