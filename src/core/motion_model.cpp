@@ -24,14 +24,19 @@ void MotionModel::predict(double dt, double yaw_change, double noise_scale, Part
   const double position_sigma = config_.position_noise_m * sqrt_dt;
   const int n = p->size();
   for (int i = 0; i < n; ++i) {
+    // Locals, not re-reads of the arrays: the compiler then fuses each sin/cos pair into one
+    // sincos call (the arrays could alias as far as it knows).
     p->yaw[i] = wrapAngle(p->yaw[i] + yaw_change + yaw_sigma * rng->gaussian());
-    p->track[i] = wrapAngle(p->track[i] + yaw_change + track_sigma * rng->gaussian());
-    p->climb[i] = std::clamp(p->climb[i] + climb_sigma * rng->gaussian(), -kMaxClimbRad, kMaxClimbRad);
-    p->speed[i] = std::max(0.0, p->speed[i] + speed_sigma * rng->gaussian());
-    const double horizontal = p->speed[i] * std::cos(p->climb[i]) * dt;
-    p->x[i] += horizontal * std::cos(p->track[i]) + position_sigma * rng->gaussian();
-    p->y[i] += horizontal * std::sin(p->track[i]) + position_sigma * rng->gaussian();
-    p->z[i] += p->speed[i] * std::sin(p->climb[i]) * dt + position_sigma * rng->gaussian();
+    const double track = wrapAngle(p->track[i] + yaw_change + track_sigma * rng->gaussian());
+    const double climb = std::clamp(p->climb[i] + climb_sigma * rng->gaussian(), -kMaxClimbRad, kMaxClimbRad);
+    const double speed = std::max(0.0, p->speed[i] + speed_sigma * rng->gaussian());
+    p->track[i] = track;
+    p->climb[i] = climb;
+    p->speed[i] = speed;
+    const double horizontal = speed * std::cos(climb) * dt;
+    p->x[i] += horizontal * std::cos(track) + position_sigma * rng->gaussian();
+    p->y[i] += horizontal * std::sin(track) + position_sigma * rng->gaussian();
+    p->z[i] += speed * std::sin(climb) * dt + position_sigma * rng->gaussian();
   }
 }
 

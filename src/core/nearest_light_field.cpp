@@ -63,8 +63,22 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
   cursor.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (size_t i = 0; i < lights_.size(); ++i) {
     for_cells_near(lights_[i], [&](size_t cell, double near_sq, double) {
-      if (relevant(cell, near_sq)) cell_lights_[static_cast<size_t>(cursor[cell]++)] = static_cast<int>(i);
+      if (relevant(cell, near_sq))
+        cell_lights_[static_cast<size_t>(cursor[cell]++)] =
+            CellLight{lights_[i].x(), lights_[i].y(), near_sq, static_cast<int>(i)};
     });
+  }
+  // Nearest to the cell first, so that a query stops at the first light that cannot beat the
+  // best so far. Lists are short: insertion sort, stable, no allocation.
+  for (size_t c = 0; c < cells; ++c) {
+    CellLight* first = cell_lights_.data() + cell_start_[c];
+    CellLight* last = cell_lights_.data() + cell_start_[c + 1];
+    for (CellLight* it = first + 1; it < last; ++it) {
+      const CellLight moving = *it;
+      CellLight* hole = it;
+      for (; hole > first && (hole - 1)->near_sq > moving.near_sq; --hole) *hole = *(hole - 1);
+      *hole = moving;
+    }
   }
 }
 

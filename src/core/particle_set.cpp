@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "beacon_landing/core/geometry.hpp"
+
 namespace beacon_landing {
 
 void ParticleSet::resize(int count) {
@@ -112,12 +114,14 @@ CloudMoments ParticleSet::moments(double mode_radius_m) const {
   double sin_sum = 0.0, cos_sum = 0.0;
   for (int i = 0; i < n; ++i) {
     if (w[i] == 0.0) continue;
-    const double cc = std::cos(climb[i]);
-    velocity_x_[i] = speed[i] * cc * std::cos(track[i]);
-    velocity_y_[i] = speed[i] * cc * std::sin(track[i]);
-    velocity_z_[i] = speed[i] * std::sin(climb[i]);
-    sin_sum += w[i] * std::sin(yaw[i]);
-    cos_sum += w[i] * std::cos(yaw[i]);
+    // Locals so that each sin/cos pair becomes one sincos call.
+    const double c = climb[i], t = track[i], s = speed[i], a = yaw[i];
+    const double cc = std::cos(c);
+    velocity_x_[i] = s * cc * std::cos(t);
+    velocity_y_[i] = s * cc * std::sin(t);
+    velocity_z_[i] = s * std::sin(c);
+    sin_sum += w[i] * std::sin(a);
+    cos_sum += w[i] * std::cos(a);
     m.position += w[i] * Eigen::Vector3d(x[i], y[i], z[i]);
     m.velocity += w[i] * Eigen::Vector3d(velocity_x_[i], velocity_y_[i], velocity_z_[i]);
   }
@@ -127,8 +131,10 @@ CloudMoments ParticleSet::moments(double mode_radius_m) const {
   for (int i = 0; i < n; ++i) {
     if (w[i] == 0.0) continue;
     // Yaw deviations are taken on the circle so a cloud straddling +-pi is not torn apart.
+    // remainder() is exact, so the common in-range case may skip it without changing a bit.
+    const double yaw_offset = yaw[i] - m.yaw;
     const Eigen::Vector4d d(x[i] - m.position.x(), y[i] - m.position.y(), z[i] - m.position.z(),
-                            std::remainder(yaw[i] - m.yaw, 2.0 * 3.14159265358979323846));
+                            std::abs(yaw_offset) < kPi ? yaw_offset : std::remainder(yaw_offset, 2.0 * kPi));
     pose_cov.noalias() += w[i] * d * d.transpose();
     const Eigen::Vector3d dv = Eigen::Vector3d(velocity_x_[i], velocity_y_[i], velocity_z_[i]) - m.velocity;
     vel_cov.noalias() += w[i] * dv * dv.transpose();

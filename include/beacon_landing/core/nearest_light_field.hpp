@@ -2,9 +2,9 @@
 /*! \file nearest_light_field.hpp
  *  The paper's distance transform, computed exactly but only where it is read: for any point,
  *  the distance to the nearest detected light, saturated at a cap. A coarse grid stores, per
- *  cell, the few lights that can be nearest to some point of the cell, so a query costs a cell
- *  lookup and one or two distances, and building it costs O(lights x cells within the cap)
- *  instead of a pass over every pixel.
+ *  cell, the few lights that can be nearest to some point of the cell, sorted by their distance
+ *  to the cell, so a query costs a cell lookup and the distances until no later light can win,
+ *  and building it costs O(lights x cells within the cap) instead of a pass over every pixel.
  */
 
 #include <Eigen/Core>
@@ -28,13 +28,15 @@ class NearestLightField {
     if (!(fu >= 0.0 && fv >= 0.0 && fu < cols_ && fv < rows_)) return cap_;
     const int cell = static_cast<int>(fv) * cols_ + static_cast<int>(fu);
     double best = cap_sq_;
-    for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-      const int light = cell_lights_[k];
-      const double du = lights_[light].x() - u, dv = lights_[light].y() - v;
+    const CellLight* const end = cell_lights_.data() + cell_start_[cell + 1];
+    for (const CellLight* c = cell_lights_.data() + cell_start_[cell]; c < end; ++c) {
+      // Sorted by the distance to the cell: no later light can come nearer than this one's bound.
+      if (c->near_sq >= best) break;
+      const double du = c->u - u, dv = c->v - v;
       const double d2 = du * du + dv * dv;
       if (d2 < best) {
         best = d2;
-        *index = light;
+        *index = c->index;
       }
     }
     return std::sqrt(best);
@@ -53,8 +55,14 @@ class NearestLightField {
   int cols_ = 0, rows_ = 0;
   std::vector<Eigen::Vector2d> lights_;
   std::vector<double> bound_sq_;   // per cell: squared upper bound of the nearest distance
+  /*! A light that can be nearest somewhere in a cell, stored inline so that a query reads one
+   *  contiguous run; near_sq is its squared distance to the cell's rectangle. */
+  struct CellLight {
+    double u, v, near_sq;
+    int index;
+  };
   std::vector<int> cell_start_;    // CSR offsets into cell_lights_, cols * rows + 1 entries
-  std::vector<int> cell_lights_;
+  std::vector<CellLight> cell_lights_;  // per cell, nearest to the cell first
   std::vector<int> fill_cursor_;
 };
 
