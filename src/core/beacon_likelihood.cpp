@@ -43,7 +43,7 @@ void BeaconLikelihood::accumulate(const NearestLightField& field, const Likeliho
   // The reverse term covers the strongest lights only (one bit each); the field is built from
   // the strongest first, so these are lights 0..63.
   const int claimable = std::min(field.lightCount(), 64);
-  const double radius = lp.match_radius_px;
+  const double radius_sq = lp.match_radius_px * lp.match_radius_px;
   const int n = particles->size();
   const size_t beacon_count = beacons_.size();
   for (int i = 0; i < n; ++i) {
@@ -66,9 +66,12 @@ void BeaconLikelihood::accumulate(const NearestLightField& field, const Likeliho
         continue;
       }
       int light;
-      const double d = field.nearest(u, v, &light);
-      cost += robustCost(d, lp.p_px, lp.q);
-      if (d <= radius && light >= 0 && light < 64) claimed |= std::uint64_t{1} << light;
+      const double d_sq = field.nearestSquared(u, v, &light);
+      cost += robustCost(std::sqrt(d_sq), lp.p_px, lp.q);
+      // Branch-free: whether a beacon claims its light is data-dependent and mispredicts, and a
+      // mispredicted branch here would wait for the square root and the division above.
+      const bool claims = (d_sq <= radius_sq) & (static_cast<unsigned>(light) < 64u);
+      claimed |= std::uint64_t{claims} << (static_cast<unsigned>(light) & 63u);
     }
     const int unexplained = claimable - __builtin_popcountll(claimed);
     particles->log_weight[i] -= lp.gain * (cost + lp.unexplained_light_cost * unexplained);

@@ -22,10 +22,13 @@ class NearestLightField {
 
   /*! Distance to the nearest light, at most the cap (also outside the rectangle); \p index
    *  receives that light's index, or -1 when none is within the cap. */
-  double nearest(double u, double v, int* index) const {
+  double nearest(double u, double v, int* index) const { return std::sqrt(nearestSquared(u, v, index)); }
+
+  /*! The square of nearest(): callers that compare against a radius need no square root. */
+  double nearestSquared(double u, double v, int* index) const {
     *index = -1;
     const double fu = (u - u0_) * inv_cell_, fv = (v - v0_) * inv_cell_;
-    if (!(fu >= 0.0 && fv >= 0.0 && fu < cols_ && fv < rows_)) return cap_;
+    if (!(fu >= 0.0 && fv >= 0.0 && fu < cols_ && fv < rows_)) return cap_sq_;
     const int cell = static_cast<int>(fv) * cols_ + static_cast<int>(fu);
     double best = cap_sq_;
     const CellLight* const end = cell_lights_.data() + cell_start_[cell + 1];
@@ -39,7 +42,7 @@ class NearestLightField {
         *index = c->index;
       }
     }
-    return std::sqrt(best);
+    return best;
   }
 
   double distance(double u, double v) const {
