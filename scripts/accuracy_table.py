@@ -59,6 +59,12 @@ def number(values, key):
         return None
 
 
+def worst_axis_fraction(values, prefix):
+    """The smallest of the x, y and z fractions within 3 sigma (issue 4 asks it of each axis)."""
+    fractions = [number(values, prefix + axis) for axis in ("x", "y", "z")]
+    return None if None in fractions else min(fractions)
+
+
 def seed_of(path):
     m = re.search(r"seed(\d+)\.", os.path.basename(path))
     return int(m.group(1)) if m else -1
@@ -112,7 +118,7 @@ class Runs:
                 err = number(v, p + "rms_position_bound_frames_m")
                 if err is not None:
                     agg["err_bound_sq"] += bound_frames * err ** 2
-            sigma = number(v, p + "within_3sigma.all")
+            sigma = worst_axis_fraction(v, p + "within_3sigma.")
             if sigma is not None:
                 agg["three_sigma_min"] = sigma if agg["three_sigma_min"] is None else min(agg["three_sigma_min"], sigma)
         agg["rms"] = math.sqrt(agg["sq"] / agg["frames"]) if agg["frames"] else None
@@ -126,7 +132,7 @@ class Runs:
     def overall(self):
         converged = [number(v, "convergence.time_s") if v.get("converged") == "1" else None
                      for v in self.reports.values()]
-        sigma = [number(v, "within_3sigma.all") for v in self.reports.values()]
+        sigma = [worst_axis_fraction(v, "within_3sigma.") for v in self.reports.values()]
         sigma = [s for s in sigma if s is not None]
         return {
             "runs": len(self.reports),
@@ -171,7 +177,9 @@ def main():
                  "max|yaw|", "target", "", "3s min", "tgt", ""))
     print("Accuracy over seeds (worst max over seeds; RMS over all seeds' frames; CRLB = RMS Cramer-Rao bound;")
     print("okseeds = seeds whose max position error meets the target; yaw in deg; 3s min = minimum over seeds")
-    print("of the fraction of the band's tracked frames within 3 sigma on all axes)")
+    print("and over the x, y, z axes of the fraction of the band's tracked frames within 3 sigma on that axis;")
+    print("convergence: error below 5 m for good, timed from the first frame with 4 beacons detected near")
+    print("their true projection)")
     print(header)
     print("-" * len(header))
     for name in args.scenarios:

@@ -10,10 +10,11 @@
 # of MB), keep the per-run report (OUT/NAME/seedN.report, with its key=value lines) and the
 # generated estimator parameters. Then scripts/accuracy_table.py prints ONE table: per scenario
 # and band the worst max error over the seeds, the RMS over all seeds' frames, the RMS bound, the
-# worst max |yaw| error, the worst convergence time and the minimum 3-sigma fraction, with the
-# targets of issue 4 beside and failures marked.
+# worst max |yaw| error, the worst convergence time (from the beacons becoming detectable) and the
+# minimum per-axis 3-sigma fraction, with the targets of issue 4 beside and failures marked.
 #
-# Defaults: 10 seeds (1..10) of "default crosswind clutter dead_beacons distorted", 2 runs at once.
+# Defaults: 10 seeds (1..10) of "default crosswind clutter dead_beacons yaw_bias distorted", 2 runs
+# at once.
 # --quick: ci_short with 3 seeds (what the CI test test_accuracy_quick runs, with --check loose).
 # --check: exit 1 when the table misses the named targets (issue4: the issue's bars; loose: the
 #          regression bars of accuracy_table.py); default none: print only (exit 1 only when a
@@ -28,7 +29,7 @@ package_dir=$(dirname "$script_dir")
 
 seeds=10
 first_seed=1
-scenarios="default crosswind clutter dead_beacons distorted"
+scenarios="default crosswind clutter dead_beacons yaw_bias distorted"
 jobs=2
 out=""
 bin_dir="${LANDING_BIN_DIR:-}"
@@ -36,7 +37,7 @@ check=none
 keep_csv=0
 quick=0
 
-usage() { sed -n '2,26p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,25p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 while [[ $# -gt 0 ]]; do
   case "$1" in

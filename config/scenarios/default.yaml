@@ -136,3 +136,4 @@ prior:                           # INS guess handed to the estimator (--estimato
   sigma_xy_m: 100                # horizontal error sigma of the initial pose
   sigma_z_m: 10                  # vertical error sigma
   sigma_yaw_deg: 5               # heading error sigma
+  yaw_bias_deg: 0                # plus this constant heading error (an INS whose heading is off)

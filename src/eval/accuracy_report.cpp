@@ -93,10 +93,27 @@ AngleErrorStats angleStats(const std::vector<ScoredFrame>& frames, int axis) {
   return stats;
 }
 
+/*! The stamp from which convergence is timed (see ConvergenceStats); \p frames sorted by stamp
+ *  and not empty. */
+void convergenceReference(const std::vector<ScoredFrame>& frames, ConvergenceStats* stats) {
+  stats->reference_stamp = frames.front().estimate.result.stamp;
+  for (const ScoredFrame& frame : frames) {
+    if (!frame.estimate.detected_beacons) continue;
+    if (!stats->from_detectable) stats->never_detectable = true;
+    stats->from_detectable = true;
+    if (*frame.estimate.detected_beacons >= kDetectableBeaconsForConvergence) {
+      stats->never_detectable = false;
+      stats->reference_stamp = frame.estimate.result.stamp;
+      return;
+    }
+  }
+}
+
 /*! \p frames sorted by stamp and not empty. */
 ConvergenceStats convergence(const std::vector<ScoredFrame>& frames) {
   ConvergenceStats stats;
-  stats.reference_stamp = frames.front().estimate.result.stamp;
+  convergenceReference(frames, &stats);
+  if (stats.never_detectable) return stats;
   // The final run below the threshold starts after the last frame that is not below it (NaN
   // errors are not below anything).
   size_t run_start = 0;
@@ -106,7 +123,7 @@ ConvergenceStats convergence(const std::vector<ScoredFrame>& frames) {
   if (run_start < frames.size()) {
     stats.converged = true;
     stats.converged_stamp = frames[run_start].estimate.result.stamp;
-    stats.time_s = stats.converged_stamp - stats.reference_stamp;
+    stats.time_s = std::max(0.0, stats.converged_stamp - stats.reference_stamp);
   }
   return stats;
 }

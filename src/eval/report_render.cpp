@@ -56,13 +56,27 @@ std::string frameSummary(const AccuracyReport& report) {
   return text;
 }
 
+const char* convergenceReferenceName(const ConvergenceStats& convergence) {
+  return convergence.from_detectable ? "beacons_detectable" : "first_frame";
+}
+
 std::string convergenceLine(const ConvergenceStats& convergence) {
+  if (convergence.never_detectable) {
+    return format("Convergence (error stays below %g m): the beacons never became detectable (%d detected near "
+                  "their true projection)\n",
+                  kConvergenceThresholdM, kDetectableBeaconsForConvergence);
+  }
   if (!convergence.converged) {
     return format("Convergence (error stays below %g m): NOT converged by the last frame\n",
                   kConvergenceThresholdM);
   }
-  return format("Convergence (error stays below %g m): %.2f s after the first frame (stamp %.3f -> %.3f)\n",
-                kConvergenceThresholdM, convergence.time_s, convergence.reference_stamp,
+  const std::string from =
+      convergence.from_detectable
+          ? format("the beacons became detectable (%d detected near their true projection)",
+                   kDetectableBeaconsForConvergence)
+          : std::string("the first frame");
+  return format("Convergence (error stays below %g m): %.2f s after %s (stamp %.3f -> %.3f)\n",
+                kConvergenceThresholdM, convergence.time_s, from.c_str(), convergence.reference_stamp,
                 convergence.converged_stamp);
 }
 
@@ -141,7 +155,7 @@ std::string renderKeyValues(const AccuracyReport& report) {
     out.add(std::string(name) + ".rms_deg", stats->rms_deg);
   }
   out.add("converged", report.convergence.converged ? 1 : 0);
-  out.add("convergence.reference", "first_frame");
+  out.add("convergence.reference", convergenceReferenceName(report.convergence));
   out.add("convergence.reference_stamp", report.convergence.reference_stamp);
   if (report.convergence.converged) {
     out.add("convergence.stamp", report.convergence.converged_stamp);

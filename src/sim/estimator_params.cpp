@@ -31,7 +31,8 @@ std::string estimatorParametersYaml(const Scenario& scenario, const Trajectory& 
   out << YAML::Key << "x" << YAML::Value << start.position.x() + prior.sigma_xy_m * random.gaussian();
   out << YAML::Key << "y" << YAML::Value << start.position.y() + prior.sigma_xy_m * random.gaussian();
   out << YAML::Key << "z" << YAML::Value << start.position.z() + prior.sigma_z_m * random.gaussian();
-  out << YAML::Key << "yaw_deg" << YAML::Value << radToDeg(wrapAngle(yaw + degToRad(prior.sigma_yaw_deg) * random.gaussian()));
+  const double yaw_error_deg = prior.yaw_bias_deg + prior.sigma_yaw_deg * random.gaussian();
+  out << YAML::Key << "yaw_deg" << YAML::Value << radToDeg(wrapAngle(yaw + degToRad(yaw_error_deg)));
   out << YAML::EndMap;
   out << YAML::Key << "initial_sigma" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "xy" << YAML::Value << prior.sigma_xy_m;

@@ -364,6 +364,7 @@ void readPrior(Section s, PriorConfig* c) {
   s.number("sigma_xy_m", &c->sigma_xy_m, nonNegative());
   s.number("sigma_z_m", &c->sigma_z_m, nonNegative());
   s.number("sigma_yaw_deg", &c->sigma_yaw_deg, closed(0.0, 180.0));
+  s.number("yaw_bias_deg", &c->yaw_bias_deg, closed(-180.0, 180.0));
   s.finish();
 }
 

@@ -197,11 +197,15 @@ eval::TruthTrajectory truthTrajectory(const std::vector<geometry_msgs::PoseStamp
   return eval::TruthTrajectory(std::move(samples));
 }
 
-/*! Fills each frame's Cramer-Rao bound from the truth at its stamp and the estimator's camera. */
+/*! Fills each frame's count of beacons detected near their true projection (the start of the
+ *  convergence clock) and its Cramer-Rao bound, from the truth at its stamp and the estimator's
+ *  camera. */
 class BoundHook {
  public:
   BoundHook(const ToolOptions& options, const EstimatorConfig& config, const eval::TruthTrajectory& truth)
-      : truth_(truth), only_detected_(options.bound_beacons == "detected") {
+      : truth_(truth),
+        only_detected_(options.bound_beacons == "detected"),
+        compute_bound_(options.bound_beacons != "none") {
     bound_options_.centroid_sigma_px = options.centroid_sigma_px;
     const double prior_deg = options.attitude_prior_deg ? *options.attitude_prior_deg : config.filter.attitude_sigma_deg;
     bound_options_.attitude_prior_sigma_rad = degToRad(prior_deg);
@@ -215,35 +219,34 @@ class BoundHook {
     if (!truth) return;
     const CameraModel& camera = estimator.camera();
     const Eigen::Isometry3d& base_to_camera = estimator.baseToCamera();
-    const std::vector<Eigen::Vector3d>* beacons = &layout_;
-    if (only_detected_) {
-      Eigen::Isometry3d runway_from_base = Eigen::Isometry3d::Identity();
-      runway_from_base.linear() = truth->orientation.normalized().toRotationMatrix();
-      runway_from_base.translation() = truth->position;
-      const Eigen::Isometry3d camera_from_runway = (runway_from_base * base_to_camera).inverse();
-      seen_.clear();
-      for (const Eigen::Vector3d& beacon : layout_) {
-        const Eigen::Vector3d p = camera_from_runway * beacon;
-        if (p.z() <= 1e-3) continue;
-        const Eigen::Vector2d pixel = camera.projectToPixel(p);
-        for (const Detection& d : estimator.lastDetections()) {
-          if ((Eigen::Vector2d(d.u, d.v) - pixel).squaredNorm() <= kDetectedRadiusPx * kDetectedRadiusPx) {
-            seen_.push_back(beacon);
-            break;
-          }
+    Eigen::Isometry3d runway_from_base = Eigen::Isometry3d::Identity();
+    runway_from_base.linear() = truth->orientation.normalized().toRotationMatrix();
+    runway_from_base.translation() = truth->position;
+    const Eigen::Isometry3d camera_from_runway = (runway_from_base * base_to_camera).inverse();
+    seen_.clear();
+    for (const Eigen::Vector3d& beacon : layout_) {
+      const Eigen::Vector3d p = camera_from_runway * beacon;
+      if (p.z() <= 1e-3) continue;
+      const Eigen::Vector2d pixel = camera.projectToPixel(p);
+      for (const Detection& d : estimator.lastDetections()) {
+        if ((Eigen::Vector2d(d.u, d.v) - pixel).squaredNorm() <= kDetectedRadiusPx * kDetectedRadiusPx) {
+          seen_.push_back(beacon);
+          break;
         }
       }
-      beacons = &seen_;
     }
-    estimate->position_bound_m =
-        eval::cramerRaoBound(camera, base_to_camera, truth->position, truth->orientation, *beacons, bound_options_)
-            .position_m;
+    estimate->detected_beacons = static_cast<int>(seen_.size());
+    if (!compute_bound_) return;
+    estimate->position_bound_m = eval::cramerRaoBound(camera, base_to_camera, truth->position, truth->orientation,
+                                                      only_detected_ ? seen_ : layout_, bound_options_)
+                                     .position_m;
   }
 
  private:
   static constexpr double kDetectedRadiusPx = 3.0;
   const eval::TruthTrajectory& truth_;
   const bool only_detected_;
+  const bool compute_bound_;
   eval::CramerRaoOptions bound_options_;
   std::vector<Eigen::Vector3d> layout_;
   std::vector<Eigen::Vector3d> seen_;
@@ -279,8 +282,7 @@ int run(const ToolOptions& options) {
   // The truth first, so that each frame's bound is computed while the estimator holds its camera.
   const eval::TruthTrajectory truth =
       truthTrajectory(readTruth(bag, options.topics.truth), pipeline_options.runway_frame);
-  FrameHook on_frame;
-  if (options.bound_beacons != "none") on_frame = BoundHook(options, config, truth);
+  const FrameHook on_frame = BoundHook(options, config, truth);
 
   const auto wall_start = std::chrono::steady_clock::now();
   ReplayResult replay = replayBag(bag, options.topics, options.reorder_window_s, &pipeline, on_frame);

@@ -203,6 +203,41 @@ TEST(AccuracyReport, NotConvergedWhenTheLastFrameIsFarOff) {
   EXPECT_NE(renderTable(report).find("NOT converged"), std::string::npos);
 }
 
+TEST(AccuracyReport, ConvergenceIsTimedFromTheBeaconsBecomingDetectable) {
+  // Four frames 1 s apart; the error is 20 m until t2 and 1 m from then on; the beacons are
+  // detectable (4 near their true projection) from t1.
+  std::vector<TruthSample> samples;
+  std::vector<EstimateSample> estimates;
+  const int detected[] = {0, 3, 4, 9};  // t1 has too few
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d truth_position(-500.0 + 25.0 * i, 0.0, 25.0);
+    samples.push_back(truthAt(i, truth_position));
+    EstimateSample e = estimateAt(i, truth_position + Eigen::Vector3d(i < 2 ? 20.0 : 1.0, 0.0, 0.0));
+    e.detected_beacons = detected[i];
+    estimates.push_back(e);
+  }
+  const TruthTrajectory truth(samples);
+  AccuracyReport report = computeAccuracyReport(estimates, truth);
+  EXPECT_TRUE(report.convergence.from_detectable);
+  EXPECT_TRUE(report.convergence.converged);
+  EXPECT_DOUBLE_EQ(report.convergence.reference_stamp, 2.0);
+  EXPECT_DOUBLE_EQ(report.convergence.time_s, 0.0);
+  EXPECT_EQ(parseKeyValues(renderKeyValues(report)).at("convergence.reference"), "beacons_detectable");
+  EXPECT_NE(renderTable(report).find("became detectable"), std::string::npos);
+
+  estimates[2].detected_beacons = 2;  // detectable from t3 only: converged before, time 0
+  estimates[1].detected_beacons = 5;  // ... unless t1 counts: then 1 s
+  report = computeAccuracyReport(estimates, truth);
+  EXPECT_DOUBLE_EQ(report.convergence.reference_stamp, 1.0);
+  EXPECT_DOUBLE_EQ(report.convergence.time_s, 1.0);
+
+  for (EstimateSample& e : estimates) e.detected_beacons = 1;  // never detectable
+  report = computeAccuracyReport(estimates, truth);
+  EXPECT_TRUE(report.convergence.never_detectable);
+  EXPECT_FALSE(report.convergence.converged);
+  EXPECT_NE(renderTable(report).find("never became detectable"), std::string::npos);
+}
+
 TEST(AccuracyReport, NonFiniteEstimateCountsAsInfinitelyWrong) {
   const TruthTrajectory truth({truthAt(0.0, {-500, 0, 25})});
   EstimateSample broken = estimateAt(0.0, {-500, 0, 25});

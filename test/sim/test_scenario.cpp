@@ -19,8 +19,8 @@ std::string loadError(const std::string& yaml) {
 }
 
 TEST(ScenarioLoader, EveryShippedScenarioLoadsAndCanBeSimulated) {
-  const char* shipped[] = {"default", "ci_short", "crosswind", "clutter", "dead_beacons",
-                           "blinding", "long_approach", "distorted", "recorded_pseq1"};
+  const char* shipped[] = {"default", "ci_short", "crosswind", "crosswind_strong", "clutter", "dead_beacons",
+                           "yaw_bias", "blinding", "long_approach", "distorted", "recorded_pseq1"};
   for (const std::string name : shipped) {
     const std::string path = kScenarioDir + "/" + name + ".yaml";
     Scenario scenario;

@@ -71,13 +71,25 @@ struct AngleErrorStats {
   double rms_deg = 0.0;
 };
 
+/*! The beacons count as detectable from the first frame in which at least this many of them were
+ *  detected near their true projection (EstimateSample::detected_beacons): enough for a full pose
+ *  even without the IMU's attitude. */
+constexpr int kDetectableBeaconsForConvergence = 4;
+
 /*! When the position error fell below kConvergenceThresholdM for good. */
 struct ConvergenceStats {
   bool converged = false;
-  /*! Time is measured from the first frame scored against truth. */
+  /*! Time is measured from the frame in which the beacons became detectable
+   *  (kDetectableBeaconsForConvergence); from the first scored frame when no frame carries a
+   *  detection count (then from_detectable is false). */
+  bool from_detectable = false;
+  /*! The beacons never became detectable: nothing to converge from (converged stays false). */
+  bool never_detectable = false;
   double reference_stamp = 0.0;
   double converged_stamp = 0.0;  // stamp of the first frame of the final run below the threshold
-  double time_s = 0.0;           // converged_stamp - reference_stamp
+  /*! converged_stamp - reference_stamp, 0 when the error was already below the threshold before
+   *  the beacons became detectable. */
+  double time_s = 0.0;
 };
 
 struct AccuracyReport {

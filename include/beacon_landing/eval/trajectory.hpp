@@ -27,6 +27,9 @@ struct EstimateSample {
   /*! Cramer-Rao lower bound of the 3-D position error of this frame (metres, RMS: the square root
    *  of the trace of the bound's position block), when one has been computed. */
   std::optional<double> position_bound_m;
+  /*! Beacons the detector found within a few pixels of their TRUE projection in this frame, when
+   *  truth and camera were known: says when the beacons became detectable. */
+  std::optional<int> detected_beacons;
 };
 
 /*! Ground truth sorted by stamp, queried between samples. */

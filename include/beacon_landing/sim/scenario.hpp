@@ -160,6 +160,7 @@ struct PriorConfig {
   double sigma_xy_m = 100.0;
   double sigma_z_m = 10.0;
   double sigma_yaw_deg = 5.0;
+  double yaw_bias_deg = 0.0;  // constant heading error of the prior, added to the random one
 };
 
 struct Scenario {
