@@ -11,7 +11,9 @@ add_library(beacon_landing_core
   src/core/pose_refiner.cpp
   src/core/pose_hypotheses.cpp
   src/core/imu_buffer.cpp
-  src/core/landing_estimator.cpp)
+  src/core/landing_estimator.cpp
+  src/core/saturation_analyzer.cpp
+  src/core/exposure_controller.cpp)
 target_compile_options(beacon_landing_core PRIVATE ${BEACON_LANDING_WARNINGS})
 target_link_libraries(beacon_landing_core ${OpenCV_LIBS})
 install(TARGETS beacon_landing_core

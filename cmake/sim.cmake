@@ -9,7 +9,9 @@ add_library(beacon_landing_sim
   src/sim/ir_renderer.cpp
   src/sim/sensors.cpp
   src/sim/estimator_params.cpp
-  src/sim/simulation_run.cpp)
+  src/sim/simulation_run.cpp
+  src/sim/core_samples.cpp
+  src/sim/closed_loop_exposure.cpp)
 target_compile_options(beacon_landing_sim PRIVATE ${BEACON_LANDING_WARNINGS})
 target_link_libraries(beacon_landing_sim beacon_landing_core ${OpenCV_LIBS} ${YAML_CPP_LIBRARIES} yaml-cpp)
 install(TARGETS beacon_landing_sim
@@ -38,7 +40,7 @@ add_dependencies(beacon_landing_sim_ros ${catkin_EXPORTED_TARGETS})
 
 add_executable(landing_sim_bag src/tools/landing_sim_bag.cpp)
 target_compile_options(landing_sim_bag PRIVATE ${BEACON_LANDING_WARNINGS})
-target_link_libraries(landing_sim_bag beacon_landing_sim_ros beacon_landing_sim ${catkin_LIBRARIES})
+target_link_libraries(landing_sim_bag beacon_landing_sim_ros beacon_landing_sim beacon_landing_params ${catkin_LIBRARIES})
 
 add_executable(landing_sim_node src/tools/landing_sim_node.cpp)
 target_compile_options(landing_sim_node PRIVATE ${BEACON_LANDING_WARNINGS})
@@ -48,3 +50,13 @@ install(TARGETS landing_sim_bag landing_sim_node
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config/scenarios DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
 install(DIRECTORY data/real_landings DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/data)
+
+if(CATKIN_ENABLE_TESTING)
+  # Exposure control in closed loop (three 1500 m approaches at 10 Hz).
+  catkin_add_gtest(test_exposure_closed_loop test/sim/test_exposure_closed_loop.cpp TIMEOUT 120)
+  if(TARGET test_exposure_closed_loop)
+    target_compile_options(test_exposure_closed_loop PRIVATE ${BEACON_LANDING_WARNINGS})
+    target_compile_definitions(test_exposure_closed_loop PRIVATE BEACON_LANDING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_link_libraries(test_exposure_closed_loop beacon_landing_sim beacon_landing_params gtest_main)
+  endif()
+endif()

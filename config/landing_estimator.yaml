@@ -129,3 +129,37 @@ camera_info_warn_s: 3.0     # default 3 s. Images without camera_info this long:
 
 # --- Output ---------------------------------------------------------------------------------
 particles_rate_hz: 5.0      # default 5 Hz. Cap on ~particles; 0 publishes every frame.
+
+# --- Exposure control (published on ~exposure_command, std_msgs/Float64) -----------------------
+# The paper's law: as many saturated pixels as possible, no saturated connected component of a
+# light larger than a small area; limits that follow the estimated distance. Works on ln(exposure).
+exposure:
+  enabled: true             # default true. Publish ~exposure_command on every processed frame.
+  initial: 1.0              # default 1. Command before the first frame, and after a reset.
+  min: 0.001                # default 0.001. The camera's relative exposure range ...
+  max: 5.0                  # default 5. ... (keep the sky background below full scale).
+  # While TRACKING the command stays in [band_min, band_max]_at_reference * (d / reference)^2,
+  # d the estimated distance to the landing point floored at min_distance_m (a beacon's signal
+  # falls as 1/d^2), intersected with [min, max].
+  reference_distance_m: 1000.0   # default 1000 m.
+  band_min_at_reference: 0.2     # default 0.2. Lower limit at the reference distance.
+  band_max_at_reference: 20.0    # default 20. Upper limit at the reference distance.
+  min_distance_m: 100.0          # default 100 m. Beacons in view are rarely nearer than this.
+  # Blob limit: the largest saturated component of a detected light, log-linear in d between
+  # the far value (d >= far_distance_m) and the near value (d <= near_distance_m); close up the
+  # emitters are resolved discs, yet a bloom that merges beacons must be stopped.
+  far_max_blob_area_px: 6.0      # default 6 px.
+  near_max_blob_area_px: 30.0    # default 30 px.
+  far_distance_m: 800.0          # default 800 m.
+  near_distance_m: 100.0         # default 100 m.
+  target_blob_fraction: 0.6      # default 0.6. The law aims at this fraction of the blob limit.
+  blob_area_per_log_exposure_px: 3.0   # default 3 px: saturated area gained per e-fold of
+                                 # exposure (2 pi sigma^2 of the PSF; blooming adds to it).
+  unsaturated_target_peak: 1.5   # default 1.5 full scales. With no light saturated, the
+                                 # brightest is driven towards this (just past saturation).
+  gain: 0.5                      # default 0.5, in (0, 1]. Fraction of the error corrected per frame.
+  max_step_up: 0.15              # default 0.15: ln(exposure) per frame, at most (+16 %).
+  max_step_down: 0.5             # default 0.5: ln(exposure) per frame, at most (-39 %); faster
+                                 # than up because a beacon's signal grows as 1/d^2 close in.
+  search_after_frames: 10        # default 10 frames without any light, then search: sweep ...
+  search_step: 0.1               # default 0.1: ... ln(exposure) per frame between the limits.

@@ -247,4 +247,37 @@ bool loadOutputOptions(const ParameterReader& reader, const PipelineOptions& pip
   return true;
 }
 
+bool loadExposureConfig(const ParameterReader& reader, ExposureConfig* config, std::string* error) {
+  ExposureConfig loaded;
+  KeyLoader keys(reader, error);
+  keys.flag("exposure/enabled", &loaded.enabled);
+  keys.number("exposure/initial", &loaded.initial);
+  keys.number("exposure/min", &loaded.min);
+  keys.number("exposure/max", &loaded.max);
+  keys.number("exposure/reference_distance_m", &loaded.reference_distance_m);
+  keys.number("exposure/band_min_at_reference", &loaded.band_min_at_reference);
+  keys.number("exposure/band_max_at_reference", &loaded.band_max_at_reference);
+  keys.number("exposure/min_distance_m", &loaded.min_distance_m);
+  keys.number("exposure/far_max_blob_area_px", &loaded.far_max_blob_area_px);
+  keys.number("exposure/near_max_blob_area_px", &loaded.near_max_blob_area_px);
+  keys.number("exposure/far_distance_m", &loaded.far_distance_m);
+  keys.number("exposure/near_distance_m", &loaded.near_distance_m);
+  keys.number("exposure/target_blob_fraction", &loaded.target_blob_fraction);
+  keys.number("exposure/blob_area_per_log_exposure_px", &loaded.blob_area_per_log_exposure_px);
+  keys.number("exposure/unsaturated_target_peak", &loaded.unsaturated_target_peak);
+  keys.number("exposure/gain", &loaded.gain);
+  keys.number("exposure/max_step_up", &loaded.max_step_up);
+  keys.number("exposure/max_step_down", &loaded.max_step_down);
+  keys.integer("exposure/search_after_frames", &loaded.search_after_frames);
+  keys.number("exposure/search_step", &loaded.search_step);
+  if (!keys.ok()) return false;
+  std::string invalid;
+  if (!loaded.validate(&invalid)) {
+    *error = "invalid parameter: " + invalid;
+    return false;
+  }
+  *config = loaded;
+  return true;
+}
+
 }  // namespace beacon_landing

@@ -3,9 +3,11 @@
 #include <cv_bridge/cv_bridge.h>
 #include <image_transport/camera_common.h>
 #include <nodelet/nodelet.h>  // the NODELET_* logging macros (they call getName())
+#include <std_msgs/Float64.h>
 #include <tf2_eigen/tf2_eigen.h>
 
 #include "beacon_landing/params/config_loader.hpp"
+#include "beacon_landing/ros/message_adapters.hpp"
 #include "beacon_landing/ros/node_handle_parameter_reader.hpp"
 #include "beacon_landing/ros/output_messages.hpp"
 
@@ -33,10 +35,12 @@ LandingEstimatorRos::~LandingEstimatorRos() = default;
 bool LandingEstimatorRos::start() {
   const NodeHandleParameterReader reader(private_nh_);
   EstimatorConfig config;
+  ExposureConfig exposure_config;
   std::string error;
   if (!loadEstimatorConfig(reader, &config, &error) ||
       !loadPipelineOptions(reader, &pipeline_options_, &error) ||
-      !loadOutputOptions(reader, pipeline_options_, &output_options_, &error)) {
+      !loadOutputOptions(reader, pipeline_options_, &output_options_, &error) ||
+      !loadExposureConfig(reader, &exposure_config, &error)) {
     NODELET_FATAL("%s. The landing estimator does not start.", error.c_str());
     return false;
   }
@@ -59,6 +63,10 @@ bool LandingEstimatorRos::start() {
   markers_pub_.publish(runwayMarkers(config.runway, pipeline_options_.runway_frame));
   private_image_transport_ = std::make_unique<image_transport::ImageTransport>(private_nh_);
   debug_image_pub_ = private_image_transport_->advertise("debug_image", 1);
+  if (exposure_config.enabled) {
+    exposure_controller_ = std::make_unique<ExposureController>(exposure_config);
+    exposure_pub_ = private_nh_.advertise<std_msgs::Float64>("exposure_command", 1, true);
+  }
 
   image_transport_ = std::make_unique<image_transport::ImageTransport>(nh_);
   const image_transport::TransportHints hints("raw", ros::TransportHints(), private_nh_);
@@ -116,6 +124,24 @@ void LandingEstimatorRos::onCamera(const sensor_msgs::ImageConstPtr& image,
   has_result_ = true;
   publishFrame(*image, result, entry);
   publishDebugImage(image, result);
+  publishExposure(*image, result);
+}
+
+void LandingEstimatorRos::publishExposure(const sensor_msgs::Image& image, const FrameResult& result) {
+  if (!exposure_controller_) return;
+  const LandingEstimator& estimator = pipeline_->estimator();
+  GreyImageView view;
+  // The pipeline accepted this image, so the view cannot fail here; an invalid one holds the command.
+  if (!greyViewFromImage(image, estimator.camera().width(), estimator.camera().height(), &exposure_image_buffer_,
+                         &view)
+           .accepted()) {
+    view = GreyImageView();
+  }
+  const ExposureObservation observation =
+      saturation_analyzer_.analyze(view, estimator.lastDetections(), estimator.config().detector.significant_bits);
+  std_msgs::Float64 command;
+  command.data = exposure_controller_->update(observation, &result);
+  exposure_pub_.publish(command);
 }
 
 void LandingEstimatorRos::onImu(const sensor_msgs::ImuConstPtr& msg) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "beacon_landing/core/estimator_config.hpp"
+#include "beacon_landing/core/exposure_controller.hpp"
 #include "beacon_landing/params/parameter_reader.hpp"
 #include "beacon_landing/params/pipeline_options.hpp"
 
@@ -24,5 +25,8 @@ bool loadPipelineOptions(const ParameterReader& reader, PipelineOptions* options
  *  odom_frame must differ from the pipeline's frames. */
 bool loadOutputOptions(const ParameterReader& reader, const PipelineOptions& pipeline, OutputOptions* options,
                        std::string* error);
+
+/*! The exposure/ keys (as in exposure_controller.hpp), then ExposureConfig::validate(). */
+bool loadExposureConfig(const ParameterReader& reader, ExposureConfig* config, std::string* error);
 
 }  // namespace beacon_landing

@@ -21,8 +21,11 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <string>
 
+#include "beacon_landing/core/exposure_controller.hpp"
+#include "beacon_landing/core/saturation_analyzer.hpp"
 #include "beacon_landing/ros/estimator_pipeline.hpp"
 
 namespace beacon_landing {
@@ -54,6 +57,8 @@ class LandingEstimatorRos {
   void publishTransform(const std_msgs::Header& header, const FrameResult& result);
   void publishParticles(const std_msgs::Header& header);
   void publishDebugImage(const sensor_msgs::ImageConstPtr& image, const FrameResult& result);
+  /*! The exposure law on the frame just processed; ~exposure_command. */
+  void publishExposure(const sensor_msgs::Image& image, const FrameResult& result);
 
   void onRejection(const std::string& input, const std::string& reason);
   void onNotice(const std::string& input, const std::string& text);
@@ -101,6 +106,11 @@ class LandingEstimatorRos {
   ros::Time last_particles_stamp_;
   FrameResult last_result_;
   bool has_result_ = false;
+
+  std::unique_ptr<ExposureController> exposure_controller_;  // null: exposure/enabled false
+  SaturationAnalyzer saturation_analyzer_;
+  cv::Mat exposure_image_buffer_;
+  ros::Publisher exposure_pub_;
 };
 
 }  // namespace beacon_landing
