@@ -48,6 +48,11 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_options(test_estimator_pipeline PRIVATE ${BEACON_LANDING_WARNINGS})
     target_link_libraries(test_estimator_pipeline beacon_landing_ros beacon_landing_test_scene gtest_main)
   endif()
+  catkin_add_gtest(test_pipeline_bad_input test/ros/test_pipeline_bad_input.cpp)
+  if(TARGET test_pipeline_bad_input)
+    target_compile_options(test_pipeline_bad_input PRIVATE ${BEACON_LANDING_WARNINGS})
+    target_link_libraries(test_pipeline_bad_input beacon_landing_ros beacon_landing_test_scene gtest_main)
+  endif()
 
   add_executable(synthetic_input_publisher EXCLUDE_FROM_ALL test/ros/synthetic_input_publisher.cpp)
   target_compile_options(synthetic_input_publisher PRIVATE ${BEACON_LANDING_WARNINGS})
@@ -62,6 +67,12 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_landing_estimator_ros ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp
     synthetic_input_publisher beacon_landing_nodelets)
   add_rostest(test/ros/landing_estimator_node.test DEPENDENCIES test_landing_estimator_ros landing_estimator_node)
+
+  add_rostest_gtest(test_bad_input_ros test/ros/bad_input.test test/ros/test_bad_input_ros.cpp)
+  target_compile_options(test_bad_input_ros PRIVATE ${BEACON_LANDING_WARNINGS})
+  target_link_libraries(test_bad_input_ros ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+  add_dependencies(test_bad_input_ros ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp
+    beacon_landing_nodelets synthetic_input_publisher)
 
   add_rostest_gtest(test_bad_parameters test/ros/bad_parameters.test test/ros/test_bad_parameters.cpp)
   target_compile_options(test_bad_parameters PRIVATE ${BEACON_LANDING_WARNINGS})

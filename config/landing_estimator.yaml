@@ -121,8 +121,8 @@ camera_tf_wait_s: 2.0       # default 2 s (message time). How long to wait for t
 # camera_fallback:
 #   xyz: [0.5, 0.0, -0.1]
 #   rpy_deg: [-90.0, 0.0, -90.0]
-max_future_s: 0.5           # default 0.5 s. Images stamped further ahead of the newest IMU
-                            # sample are rejected as "far in the future" (a clock problem).
+max_future_s: 0.5           # default 0.5 s. Images stamped further ahead of the newest stamp
+                            # of any input are rejected as "far ahead" (a clock problem).
 time_jump_s: 1.0            # default 1 s. Any input stamped this far behind the newest one
                             # (a looping bag) resets the estimator to the prior.
 camera_info_warn_s: 3.0     # default 3 s. Images without camera_info this long: warning.

@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
-# Builds the workspace with AddressSanitizer + UndefinedBehaviorSanitizer (gcc, RelWithDebInfo)
-# in a separate workspace ($BEACON_LANDING_WS-asan, default <repo>/.ws-asan) and runs the whole
-# test suite there (gtest, rostest, the bag tool), as scripts/run_tests.sh does. Fails on a
-# failing test and on any sanitizer report from a beacon_landing process.
+# Builds the workspace with AddressSanitizer + UndefinedBehaviorSanitizer (gcc, -O1 -g1: fast
+# to build, still fast enough to run) in a separate workspace ($BEACON_LANDING_WS-asan, default
+# <repo>/.ws-asan) and runs the test suite there (gtest, rostest, the bag tool), two tests at a
+# time. Fails on a failing test and on any sanitizer report from a beacon_landing process.
+#
+# Left out under sanitizers: the two measuring tests test_accuracy_quick (three full simulated
+# landings, the loose accuracy bars) and test_centroid_noise (the detector's centroid noise over
+# two 1000 m landings). Their code (simulator, renderer, detector, bag tool) runs under the
+# sanitizers in test_bag_eval_ci, test_beacon_landing_sim and test_core; the measurements
+# themselves run in the normal build (scripts/run_tests.sh).
 #
 # How reports are collected: every process of the test run (rostest, roslaunch and the nodelet
 # manager are not instrumented; they load our instrumented libraries) runs with libasan
@@ -13,6 +19,8 @@
 # third-party leaks inside our processes, each documented.
 #
 # Usage: scripts/run_sanitizers.sh       Ends with "N passed, N failed".
+# Environment: BEACON_LANDING_WS (the sanitizer workspace is "$BEACON_LANDING_WS-asan"),
+#   BEACON_LANDING_SANITIZER_JOBS (tests at a time, default 2).
 set -uo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
@@ -21,9 +29,12 @@ start=$(date +%s)
 mkdir -p "$ws/src"
 ln -sfn "$repo" "$ws/src/beacon_landing"
 san="-fsanitize=address,undefined -fno-omit-frame-pointer"
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cd "$ws"
-echo "run_sanitizers: building $ws (ASan+UBSan, RelWithDebInfo, -j2)"
-catkin_make -j2 all tests -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+echo "run_sanitizers: building $ws (ASan+UBSan, -O1 -g1, -j2)"
+catkin_make -j2 all tests -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
   -DCMAKE_CXX_FLAGS="$san" -DCMAKE_C_FLAGS="$san" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
@@ -39,7 +50,7 @@ set +u
 set -u
 export PATH=/usr/bin:/bin:$PATH
 reports=$ws/sanitizer
-rm -rf "$reports" "$ws/build/test_results/beacon_landing"
+rm -rf "$reports" "$ws/build/test_results/beacon_landing" "$ws"/test_run_tests_*.log
 mkdir -p "$reports"
 export ROS_LOG_DIR=$ws/ros_log
 # A master port of our own so that parallel runs on the machine do not meet.
@@ -53,8 +64,14 @@ san_env=(
   LSAN_OPTIONS="suppressions=$repo/test/fuzz/lsan.supp:exitcode=0:print_suppressions=0"
   UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$reports/ubsan:log_exe_name=1"
 )
-# Everything is built above without the preload; make only re-checks and runs the tests here.
-cd "$ws/build" && env "${san_env[@]}" make run_tests_beacon_landing -j1 > "$ws/test.log" 2>&1
+# Everything is built above without the preload; make only runs each test's target here.
+cd "$ws/build"
+skipped="test_accuracy_quick|test_centroid_noise"
+tests=$(make help | grep -oE "run_tests_beacon_landing_(gtest|rostest)_[A-Za-z0-9_.-]+" | sort -u | grep -vE "$skipped")
+echo "run_sanitizers: $(echo "$tests" | wc -l) tests, ${BEACON_LANDING_SANITIZER_JOBS:-2} at a time (left out: ${skipped//|/, })"
+echo "$tests" | env "${san_env[@]}" xargs -P "${BEACON_LANDING_SANITIZER_JOBS:-2}" -I{} \
+  sh -c 'make {} > "$0/test_{}.log" 2>&1' "$ws"
+cat "$ws"/test_run_tests_*.log > "$ws/test.log"
 grep -E "^\[ *(RUN|OK|FAILED|PASSED) *\]|FAILURE|Failure|rostest" "$ws/test.log" | grep -vE "^\[ +RUN" | tail -n 40
 finished=$(date +%s)
 echo "run_sanitizers: tests took $((finished - built)) s, total $((finished - start)) s"

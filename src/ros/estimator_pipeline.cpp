@@ -14,6 +14,9 @@ namespace beacon_landing {
 
 namespace {
 
+// How long (message time) after a jump back late messages of the old time line are expected.
+constexpr double kStragglerWindowS = 5.0;
+
 std::string seconds(double value) {
   std::ostringstream text;
   text.precision(3);
@@ -89,14 +92,32 @@ class EstimatorPipeline::Impl {
                                              static_cast<int>(info.height), &grey_buffer_, &view))) {
         return;
       }
-      const double ahead = view.stamp - newest_imu_stamp_;
-      if (newest_imu_stamp_ > 0.0 && ahead > options_.max_future_s) {
-        reject("image", "stamped ahead of the newest IMU sample", seconds(ahead));
+      // Ahead of every other input, not only the IMU: a silent IMU is coasted through (then
+      // LOST), a frame from the future is a clock problem.
+      const double ahead = view.stamp - newest_stamp_;
+      if (newest_stamp_ > 0.0 && ahead > options_.max_future_s) {
+        reject("image", "stamped far ahead of the other inputs", seconds(ahead));
         return;
       }
       processed = recordCore("image", estimator_.processImage(view, result), view.stamp);
+      if (processed) reportDegradedFrame(*result);
     });
     return processed;
+  }
+
+  /*! A frame the estimator had to coast through is counted and reported like a rejection:
+   *  the IMU has gone silent, or none of the beacons that should be in view was found (the sun,
+   *  a dark or a cluttered frame). */
+  void reportDegradedFrame(const FrameResult& result) {
+    const double imu_gap = result.stamp - newest_imu_stamp_;
+    if (newest_imu_stamp_ > 0.0 && imu_gap > estimator_.config().filter.imu_timeout_s) {
+      reject("imu", "silent for longer than filter/imu_timeout_s: coasting, then LOST", seconds(imu_gap));
+    }
+    if (result.state == EstimatorState::kTracking && result.visible_beacons > 0 && result.matched_beacons == 0) {
+      reject("image", "none of the beacons in view found (blinded, dark or cluttered frame)",
+             std::to_string(result.visible_beacons) + " expected, " +
+                 std::to_string(estimator_.lastDetections().size()) + " lights detected");
+    }
   }
 
   bool lastBodyRate(Eigen::Vector3d* rate, Eigen::Matrix3d* covariance) const {
@@ -160,23 +181,43 @@ class EstimatorPipeline::Impl {
   }
 
   /*! Rejects unset stamps; a stamp far behind everything seen so far (a looping bag, a restarted
-   *  simulator) resets the estimator instead of being dropped as stale. */
-  bool admitStamp(const std::string& input, const ros::Time& stamp) {
-    if (stamp.isZero()) {
+   *  simulator) resets the estimator instead of being dropped as stale. Messages of the old time
+   *  line still queued in other subscriptions arrive just after the jump; they are ignored, not
+   *  taken as a jump forward and then back again (one jump, one reset). */
+  bool admitStamp(const std::string& input, const ros::Time& stamp_time) {
+    if (stamp_time.isZero()) {
       reject(input, "header.stamp is zero");
       return false;
     }
-    const double back = newest_stamp_ - stamp.toSec();
+    const double stamp = stamp_time.toSec();
+    if (isFromBeforeTheJump(stamp)) {
+      ++counters_.ignored_by_reason[input + ": sent before the last time jump"];
+      return false;
+    }
+    const double back = newest_stamp_ - stamp;
     if (newest_stamp_ > 0.0 && back > options_.time_jump_s) {
       estimator_.reset();
       ++time_jump_resets_;
-      newest_stamp_ = 0.0;
+      jumped_from_ = newest_stamp_;
+      jumped_to_ = stamp;
+      newest_stamp_ = stamp;
       newest_imu_stamp_ = 0.0;
       camera_tf_missing_since_ = 0.0;
       has_body_rate_ = false;
       notice(input, "time jumped back by " + seconds(back) + ": estimator reset");
     }
     return true;
+  }
+
+  /*! Within kStragglerWindowS of message time after a jump back: a stamp of the old time line,
+   *  far ahead of the new one but not past where the old one ended. */
+  bool isFromBeforeTheJump(double stamp) {
+    if (jumped_from_ <= 0.0) return false;
+    if (newest_stamp_ - jumped_to_ > kStragglerWindowS) {
+      jumped_from_ = 0.0;
+      return false;
+    }
+    return stamp - newest_stamp_ > options_.time_jump_s && stamp <= jumped_from_;
   }
 
   /*! Pose of \p frame_id in the base frame from tf (latest: extrinsics are static). */
@@ -266,6 +307,8 @@ class EstimatorPipeline::Impl {
 
   // Stamps in seconds; zero means "none yet" (zero stamps are rejected on entry).
   double newest_stamp_ = 0.0;
+  double jumped_from_ = 0.0;  // the newest stamp before the last jump back, while stragglers may come
+  double jumped_to_ = 0.0;
   double newest_imu_stamp_ = 0.0;
   double camera_tf_missing_since_ = 0.0;
   bool fallback_announced_ = false;

@@ -21,6 +21,12 @@ const test::SyntheticScene& scene() {
   return *s;
 }
 
+/*! One rendered frame, copied per use: rendering costs more than the adapters themselves. */
+const sensor_msgs::Image& sceneImage() {
+  static const sensor_msgs::Image* image = new sensor_msgs::Image(scene().image(5.0, ros::Time(1005.0)));
+  return *image;
+}
+
 Eigen::Quaterniond someRotation(FuzzedDataProvider& in) {
   Eigen::Quaterniond q(in.ConsumeFloatingPointInRange<double>(-1, 1), in.ConsumeFloatingPointInRange<double>(-1, 1),
                        in.ConsumeFloatingPointInRange<double>(-1, 1), in.ConsumeFloatingPointInRange<double>(-1, 1));
@@ -87,7 +93,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
       case 4: {
         const sensor_msgs::CameraInfo info = scene().cameraInfo(stamp);
-        sensor_msgs::Image image = scene().image(t, stamp);
+        sensor_msgs::Image image = sceneImage();
+        image.header.stamp = stamp;
         fuzz::mutate(in, &image);
         cv::Mat buffer;
         GreyImageView view;

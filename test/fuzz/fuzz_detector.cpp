@@ -1,5 +1,5 @@
 // libFuzzer harness (issue 6, "Fuzzing and sanitizers"): arbitrary bytes as a grey image of
-// arbitrary size (up to 2048 x 2048), bit depth (8/16) and row step, run through
+// arbitrary size (up to 1280 x 1280), bit depth (8/16) and row step, run through
 // BeaconDetector::detect with a DetectorConfig inside the ranges EstimatorConfig::validate()
 // accepts, then the detections through a CameraModel with arbitrary K/D (what
 // cameraModelFromInfo would pass on) into NearestLightField, and queries on the field.
@@ -61,8 +61,9 @@ DetectorConfig detectorConfig(FuzzedDataProvider& in) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   FuzzedDataProvider in(data, size);
   const int bits = in.ConsumeBool() ? 16 : 8;
-  // Mostly small frames (fast executions), sometimes up to 2048 x 2048.
-  const int max_side = in.ConsumeIntegralInRange<int>(0, 15) == 0 ? 2048 : 256;
+  // Mostly small frames (thousands of executions a second), rarely up to 1280 x 1024: the cost
+  // of an execution grows with the area, and large-frame bugs show on small frames too.
+  const int max_side = in.ConsumeIntegralInRange<int>(0, 63) == 0 ? 1280 : 128;
   const int width = in.ConsumeIntegralInRange<int>(0, max_side);
   const int height = in.ConsumeIntegralInRange<int>(0, max_side);
   const std::size_t row_bytes = static_cast<std::size_t>(width) * (bits / 8);

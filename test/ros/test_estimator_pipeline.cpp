@@ -4,80 +4,14 @@
 #include <gtest/gtest.h>
 #include <tf2_eigen/tf2_eigen.h>
 
-#include "beacon_landing/core/geometry.hpp"
-#include "beacon_landing/ros/estimator_pipeline.hpp"
-#include "synthetic_scene.hpp"
+#include "pipeline_test_fixture.hpp"
 
 namespace beacon_landing {
 namespace {
 
+using test::kStampOffset;
+using test::PipelineTest;
 using test::SyntheticScene;
-
-constexpr double kStampOffset = 1000.0;  // the scene's t = 0 on the message clock
-
-EstimatorConfig testConfig() {
-  EstimatorConfig config;
-  config.runway.azimuth_rad = degToRad(75.0);
-  config.runway.beacons = {{-300, 0}, {-150, 0},  {0, 15},   {0, -15},
-                           {300, 15}, {300, -15}, {600, 15}, {600, -15}};
-  config.filter.particle_count = 1000;
-  // The INS prior is off the scene's true start (-1000, 0, 52) by 67 m and 4 m.
-  config.prior.x = -1060.0;
-  config.prior.y = 30.0;
-  config.prior.z = 56.0;
-  return config;
-}
-
-class PipelineTest : public ::testing::Test {
- protected:
-  explicit PipelineTest(bool with_camera_tf = true) : scene_(testConfig().runway, "base_link") {
-    tf_ = std::make_shared<tf2::BufferCore>();
-    for (const auto& transform : scene_.staticTransforms()) {
-      if (with_camera_tf || transform.child_frame_id != SyntheticScene::kCameraFrame) {
-        tf_->setTransform(transform, "test", true);
-      }
-    }
-  }
-
-  void makePipeline(const PipelineOptions& options = PipelineOptions()) {
-    pipeline_ = std::make_unique<EstimatorPipeline>(
-        testConfig(), options, tf_, [this](const std::string& input, const std::string& reason) {
-          messages_.push_back(input + ": " + reason);
-        });
-    pipeline_->setNoticeHandler(
-        [this](const std::string&, const std::string& text) { notices_.push_back(text); });
-  }
-
-  /*! Feeds IMU at 100 Hz, altimeter at 20 Hz and frames at 10 Hz over scene time [t0, t1);
-   *  returns the number of frames processed. */
-  int feed(double t0, double t1, double stamp_offset = kStampOffset) {
-    int processed = 0;
-    for (int tick = static_cast<int>(std::lround(t0 * 100)); tick < std::lround(t1 * 100); ++tick) {
-      const double t = tick / 100.0;
-      const ros::Time stamp(stamp_offset + t);
-      pipeline_->onImu(scene_.imu(t, stamp));
-      if (tick % 5 == 0) pipeline_->onRange(scene_.altimeter(t, stamp));
-      if (tick % 10 == 0) {
-        ++frames_fed_;
-        if (pipeline_->onImage(scene_.image(t, stamp), scene_.cameraInfo(stamp), &result_)) ++processed;
-      }
-    }
-    return processed;
-  }
-
-  unsigned long count(const std::string& key) const {
-    const auto& by_reason = pipeline_->rejections().by_reason;
-    const auto found = by_reason.find(key);
-    return found == by_reason.end() ? 0 : found->second;
-  }
-
-  SyntheticScene scene_;
-  std::shared_ptr<tf2::BufferCore> tf_;
-  std::unique_ptr<EstimatorPipeline> pipeline_;
-  std::vector<std::string> messages_, notices_;
-  FrameResult result_;
-  int frames_fed_ = 0;
-};
 
 TEST_F(PipelineTest, ProcessesEveryFrameOfAConsistentApproach) {
   makePipeline();
@@ -103,17 +37,36 @@ TEST_F(PipelineTest, ProcessesEveryFrameOfAConsistentApproach) {
   EXPECT_EQ(result_.state, EstimatorState::kTracking);
 }
 
-TEST_F(PipelineTest, TimeJumpBackResetsAndContinues) {
+TEST_F(PipelineTest, TimeJumpBackResetsOnceAndContinues) {
   makePipeline();
-  feed(0.0, 1.0);
+  feed(0.0, 2.0);
   EXPECT_EQ(pipeline_->timeJumpResets(), 0u);
-  // A looping bag: the clock starts over 1 s of message time earlier.
-  const int processed = feed(0.0, 1.0, kStampOffset - 0.5);
+  // A looping bag: the clock starts over 2 s of message time earlier.
+  const double new_loop = kStampOffset - 1.0;
+  int processed = feed(0.0, 0.5, new_loop);
   EXPECT_EQ(pipeline_->timeJumpResets(), 1u);
-  EXPECT_EQ(processed, 10);
+  // Messages of the old loop still queued elsewhere arrive after the reset: ignored, no new jump.
+  const ros::Time old_loop(kStampOffset + 1.95);
+  EXPECT_FALSE(pipeline_->onImage(scene_.image(1.95, old_loop), scene_.cameraInfo(old_loop), &result_));
+  pipeline_->onImu(scene_.imu(1.99, ros::Time(kStampOffset + 1.99)));
+  pipeline_->onRange(scene_.altimeter(1.99, ros::Time(kStampOffset + 1.99)));
+  processed += feed(0.5, 1.5, new_loop);
+  EXPECT_EQ(pipeline_->timeJumpResets(), 1u) << "one jump, one reset";
+  EXPECT_EQ(processed, 15);
+  const auto& ignored = pipeline_->rejections().ignored_by_reason;
+  for (const char* input : {"image", "imu", "altimeter"}) {
+    const auto found = ignored.find(std::string(input) + ": sent before the last time jump");
+    ASSERT_NE(found, ignored.end()) << input;
+    EXPECT_EQ(found->second, 1u) << input;
+  }
   ASSERT_EQ(notices_.size(), 1u);
   EXPECT_NE(notices_[0].find("time jumped back"), std::string::npos) << notices_[0];
   EXPECT_EQ(pipeline_->rejections().total, 0u) << (messages_.empty() ? "" : messages_.front());
+
+  // Past the straggler window, a second loop resets again.
+  feed(1.5, 7.0, new_loop);
+  feed(0.0, 0.5, new_loop - 10.0);
+  EXPECT_EQ(pipeline_->timeJumpResets(), 2u);
 }
 
 TEST_F(PipelineTest, OutOfOrderDuplicateAndFutureStampsAreRejected) {
@@ -124,7 +77,7 @@ TEST_F(PipelineTest, OutOfOrderDuplicateAndFutureStampsAreRejected) {
   EXPECT_EQ(count("imu: out-of-order or duplicate stamp"), 2u);
   const ros::Time future(kStampOffset + 5.0);
   EXPECT_FALSE(pipeline_->onImage(scene_.image(5.0, future), scene_.cameraInfo(future), &result_));
-  EXPECT_EQ(count("image: stamped ahead of the newest IMU sample"), 1u);
+  EXPECT_EQ(count("image: stamped far ahead of the other inputs"), 1u);
   EXPECT_EQ(pipeline_->timeJumpResets(), 0u) << "a rejected future stamp must not move the clock";
   EXPECT_EQ(feed(1.0, 1.5), 5) << "good data after the bad";
 }

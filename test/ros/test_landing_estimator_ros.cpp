@@ -15,23 +15,16 @@
 
 #include <set>
 
+#include "wait_for.hpp"
+
 namespace {
+
+using beacon_landing::test::waitFor;
 
 std::string param(const std::string& name) {
   std::string value;
   EXPECT_TRUE(ros::param::get("~" + name, value)) << "the test needs ~" << name;
   return value;
-}
-
-/*! Spins until \p done or \p timeout_s passes; returns done(). */
-template <typename Predicate>
-bool waitFor(Predicate done, double timeout_s) {
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
-  while (!done() && ros::ok() && ros::WallTime::now() < deadline) {
-    ros::spinOnce();
-    ros::WallDuration(0.01).sleep();
-  }
-  return done();
 }
 
 TEST(LandingEstimatorRos, PublishesOnePosePerCameraFrame) {

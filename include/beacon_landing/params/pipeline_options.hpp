@@ -17,7 +17,7 @@ struct PipelineOptions {
   bool has_camera_fallback = false;
   Eigen::Isometry3d camera_fallback = Eigen::Isometry3d::Identity();
   double camera_tf_wait_s = 2.0;
-  /*! Images further than this ahead of the newest IMU sample are rejected. */
+  /*! Images further than this ahead of the newest stamp of any input are rejected. */
   double max_future_s = 0.5;
   /*! A stamp this far behind the last one is a time jump (bag loop): the estimator resets. */
   double time_jump_s = 1.0;

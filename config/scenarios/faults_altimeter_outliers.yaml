@@ -1,0 +1,12 @@
+# Fault (issue 6): one altimeter reading in ten an outlier (uniform over the sensor's range).
+# Evaluated by scripts/evaluate_faults.sh.
+name: faults_altimeter_outliers
+max_duration_s: 22               # ~16 s of approach and flare, ~6 s of rollout
+
+approach:                        # ci_short's 400 m approach, so 10 seeds of each fault run quickly
+  start_distance_m: 400
+  lateral_offset_m: 5
+  vertical_offset_m: 2
+
+altimeter:
+  outlier_fraction: 0.1
