@@ -113,7 +113,9 @@ filter:
 
 # --- Inputs and time ---------------------------------------------------------------------------
 camera_tf_wait_s: 2.0       # default 2 s (message time). How long to wait for tf base_frame ->
-                            # camera frame before using camera_fallback.
+                            # camera frame before using camera_fallback. Also the grace after
+                            # start (or a time-jump reset) in which inputs without tf or images
+                            # before the first IMU sample are ignored, not reported.
 # Fallback camera extrinsics, used only when tf has no base_frame -> camera frame transform after
 # camera_tf_wait_s. Default: unset (frames are dropped until tf has it). Both or neither; the pose
 # of the camera's optical frame in base_frame, rpy as static_transform_publisher's (fixed axes,

@@ -36,7 +36,7 @@ class EstimatorPipeline::Impl {
     guarded("imu", [&] {
       if (!admitStamp("imu", msg.header.stamp)) return;
       Eigen::Isometry3d base_to_imu;
-      if (!lookupExtrinsics("imu", msg.header.frame_id, &base_to_imu)) return;
+      if (!lookupExtrinsics("imu", msg.header, &base_to_imu)) return;
       ImuSample sample;
       Eigen::Matrix3d rate_covariance;
       const AdapterVerdict verdict =
@@ -53,7 +53,7 @@ class EstimatorPipeline::Impl {
     guarded("altimeter", [&] {
       if (!admitStamp("altimeter", msg.header.stamp)) return;
       Eigen::Isometry3d base_to_sensor;
-      if (!lookupExtrinsics("altimeter", msg.header.frame_id, &base_to_sensor)) return;
+      if (!lookupExtrinsics("altimeter", msg.header, &base_to_sensor)) return;
       RangeSample sample;
       if (!record("altimeter", rangeToSample(msg, base_to_sensor, &sample))) return;
       recordCore("altimeter", estimator_.addRange(sample), sample.stamp);
@@ -64,7 +64,7 @@ class EstimatorPipeline::Impl {
     guarded("magnetometer", [&] {
       if (!admitStamp("magnetometer", msg.header.stamp)) return;
       Eigen::Isometry3d base_to_sensor;
-      if (!lookupExtrinsics("magnetometer", msg.header.frame_id, &base_to_sensor)) return;
+      if (!lookupExtrinsics("magnetometer", msg.header, &base_to_sensor)) return;
       MagneticSample sample;
       const Eigen::Quaterniond rotation(base_to_sensor.linear());
       if (!record("magnetometer", magneticFieldToSample(msg, rotation, &sample))) return;
@@ -92,10 +92,18 @@ class EstimatorPipeline::Impl {
                                              static_cast<int>(info.height), &grey_buffer_, &view))) {
         return;
       }
+      if (newest_imu_stamp_ <= 0.0) {
+        if (inStartGrace(view.stamp)) {
+          ++counters_.ignored_by_reason["image: before the first IMU sample"];
+        } else {
+          reject("image", "no IMU sample yet (the estimator needs the IMU's roll and pitch)");
+        }
+        return;
+      }
       // Ahead of every other input, not only the IMU: a silent IMU is coasted through (then
       // LOST), a frame from the future is a clock problem.
       const double ahead = view.stamp - newest_stamp_;
-      if (newest_stamp_ > 0.0 && ahead > options_.max_future_s) {
+      if (ahead > options_.max_future_s) {
         reject("image", "stamped far ahead of the other inputs", seconds(ahead));
         return;
       }
@@ -128,6 +136,7 @@ class EstimatorPipeline::Impl {
   }
 
   void setNoticeHandler(RejectionHandler on_notice) { on_notice_ = std::move(on_notice); }
+  void setTimeJumpHandler(std::function<void()> on_time_jump) { on_time_jump_ = std::move(on_time_jump); }
   unsigned long timeJumpResets() const { return time_jump_resets_; }
   const RejectionCounters& rejections() const { return counters_; }
   LandingEstimator& estimator() { return estimator_; }
@@ -194,20 +203,27 @@ class EstimatorPipeline::Impl {
       ++counters_.ignored_by_reason[input + ": sent before the last time jump"];
       return false;
     }
+    if (time_line_start_ <= 0.0) time_line_start_ = stamp;
     const double back = newest_stamp_ - stamp;
     if (newest_stamp_ > 0.0 && back > options_.time_jump_s) {
       estimator_.reset();
       ++time_jump_resets_;
       jumped_from_ = newest_stamp_;
       jumped_to_ = stamp;
+      time_line_start_ = stamp;
       newest_stamp_ = stamp;
       newest_imu_stamp_ = 0.0;
       camera_tf_missing_since_ = 0.0;
       has_body_rate_ = false;
       notice(input, "time jumped back by " + seconds(back) + ": estimator reset");
+      if (on_time_jump_) on_time_jump_();
     }
     return true;
   }
+
+  /*! The first camera_tf_wait_s (message time) after the start or a reset: inputs may come
+   *  before tf or the IMU do, which is no fault yet. */
+  bool inStartGrace(double stamp) const { return stamp - time_line_start_ < options_.camera_tf_wait_s; }
 
   /*! Within kStragglerWindowS of message time after a jump back: a stamp of the old time line,
    *  far ahead of the new one but not past where the old one ended. */
@@ -220,15 +236,22 @@ class EstimatorPipeline::Impl {
     return stamp - newest_stamp_ > options_.time_jump_s && stamp <= jumped_from_;
   }
 
-  /*! Pose of \p frame_id in the base frame from tf (latest: extrinsics are static). */
-  bool lookupExtrinsics(const std::string& input, const std::string& frame_id,
-                        Eigen::Isometry3d* base_to_frame) {
+  /*! Pose of the message's frame in the base frame from tf (latest: extrinsics are static).
+   *  Right after start tf may not have them yet: ignored (counted) in the start grace, then
+   *  rejected. */
+  bool lookupExtrinsics(const std::string& input, const std_msgs::Header& header, Eigen::Isometry3d* base_to_frame) {
     std::string error;
-    if (tryLookup(frame_id, base_to_frame, &error)) return true;
+    if (tryLookup(header.frame_id, base_to_frame, &error)) return true;
+    if (inStartGrace(header.stamp.toSec())) {
+      ++counters_.ignored_by_reason[input + ": waiting for tf at start"];
+      return false;
+    }
     reject(input, "no extrinsics from tf", error);
     return false;
   }
 
+  /*! tf's transform, else the last one tf gave for the frame: a tf buffer cleared on a time jump
+   *  has lost /tf_static until it is sent again, but the sensors have not moved. */
   bool tryLookup(const std::string& frame_id, Eigen::Isometry3d* base_to_frame, std::string* error) {
     const std::string frame = normalizedFrameId(frame_id);
     if (frame.empty()) {
@@ -241,8 +264,14 @@ class EstimatorPipeline::Impl {
     }
     try {
       *base_to_frame = tf2::transformToEigen(tf_->lookupTransform(options_.base_frame, frame, ros::Time(0)));
+      known_extrinsics_[frame] = *base_to_frame;
       return true;
     } catch (const tf2::TransformException& e) {
+      const auto known = known_extrinsics_.find(frame);
+      if (known != known_extrinsics_.end()) {
+        *base_to_frame = known->second;
+        return true;
+      }
       *error = options_.base_frame + " -> " + frame + ": " + e.what();
       return false;
     }
@@ -301,6 +330,7 @@ class EstimatorPipeline::Impl {
   std::shared_ptr<const tf2::BufferCore> tf_;
   RejectionHandler on_reject_;
   RejectionHandler on_notice_;
+  std::function<void()> on_time_jump_;
   LandingEstimator estimator_;
   RejectionCounters counters_;
   unsigned long time_jump_resets_ = 0;
@@ -311,7 +341,9 @@ class EstimatorPipeline::Impl {
   double jumped_to_ = 0.0;
   double newest_imu_stamp_ = 0.0;
   double camera_tf_missing_since_ = 0.0;
+  double time_line_start_ = 0.0;  // the first stamp, or the one that reset the estimator
   bool fallback_announced_ = false;
+  std::map<std::string, Eigen::Isometry3d> known_extrinsics_;
 
   sensor_msgs::CameraInfo last_info_;
   bool has_info_ = false;
@@ -331,6 +363,9 @@ EstimatorPipeline::EstimatorPipeline(const EstimatorConfig& config, const Pipeli
 
 void EstimatorPipeline::setNoticeHandler(RejectionHandler on_notice) {
   impl_->setNoticeHandler(std::move(on_notice));
+}
+void EstimatorPipeline::setTimeJumpHandler(std::function<void()> on_time_jump) {
+  impl_->setTimeJumpHandler(std::move(on_time_jump));
 }
 void EstimatorPipeline::onImu(const sensor_msgs::Imu& msg) { impl_->onImu(msg); }
 void EstimatorPipeline::onRange(const sensor_msgs::Range& msg) { impl_->onRange(msg); }

@@ -49,6 +49,7 @@ bool LandingEstimatorRos::start() {
       [this](const std::string& input, const std::string& reason) { onRejection(input, reason); });
   pipeline_->setNoticeHandler(
       [this](const std::string& input, const std::string& text) { onNotice(input, text); });
+  pipeline_->setTimeJumpHandler([this] { tf_buffer_->clear(); });
 
   pose_pub_ = private_nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", 1, true);
   odom_pub_ = private_nh_.advertise<nav_msgs::Odometry>("odom", 10);

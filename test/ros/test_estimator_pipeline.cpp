@@ -118,9 +118,15 @@ TEST_F(PipelineTest, InitialPoseInAnotherFrameIsRejectedAndInTheRunwayFrameResee
   EXPECT_EQ(pipeline_->estimator().state(), EstimatorState::kInitializing);
 }
 
-TEST_F(PipelineTest, MessagesWithoutExtrinsicsAreRejected) {
+TEST_F(PipelineTest, MessagesWithoutExtrinsicsAreIgnoredAtStartThenRejected) {
   makePipeline();
   sensor_msgs::Imu imu = scene_.imu(0.0, ros::Time(kStampOffset));
+  imu.header.frame_id = "unknown_imu";
+  pipeline_->onImu(imu);  // tf may not have it yet, right after start
+  EXPECT_EQ(pipeline_->rejections().ignored_by_reason.at("imu: waiting for tf at start"), 1u);
+  EXPECT_EQ(pipeline_->rejections().total, 0u);
+  feed(0.0, 2.5);
+  imu = scene_.imu(2.5, ros::Time(kStampOffset + 2.5));
   imu.header.frame_id = "unknown_imu";
   pipeline_->onImu(imu);
   EXPECT_EQ(count("imu: no extrinsics from tf"), 1u);
@@ -128,6 +134,20 @@ TEST_F(PipelineTest, MessagesWithoutExtrinsicsAreRejected) {
   pipeline_->onImu(imu);
   EXPECT_EQ(count("imu: no extrinsics from tf"), 2u);
   EXPECT_NE(messages_.back().find("empty header.frame_id"), std::string::npos) << messages_.back();
+}
+
+TEST_F(PipelineTest, TimeJumpCallsItsHandlerAndExtrinsicsOutliveAClearedTfBuffer) {
+  makePipeline();
+  int jumps = 0;
+  pipeline_->setTimeJumpHandler([&] {
+    ++jumps;
+    tf_->clear();  // as the node does with its tf2_ros buffer: /tf_static is gone until re-sent
+  });
+  feed(0.0, 3.0);
+  const int processed = feed(0.0, 3.0, kStampOffset - 10.0);
+  EXPECT_EQ(jumps, 1);
+  EXPECT_EQ(processed, 30) << "the sensors' last known extrinsics stand in for the cleared tf";
+  EXPECT_EQ(pipeline_->rejections().total, 0u) << (messages_.empty() ? "" : messages_.front());
 }
 
 class PipelineWithoutCameraTfTest : public PipelineTest {

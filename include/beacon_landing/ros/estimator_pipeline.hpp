@@ -49,6 +49,11 @@ class EstimatorPipeline {
    *  camera_fallback extrinsics, a re-seed from initialpose. Same signature as rejections. */
   void setNoticeHandler(RejectionHandler on_notice);
 
+  /*! Called after each time-jump reset, e.g. to clear the node's tf buffer at once (tf2_ros's
+   *  listener notices the jump only later, from ros::Time, and meanwhile logs TF_OLD_DATA for
+   *  the first transforms the node publishes on the new time line). */
+  void setTimeJumpHandler(std::function<void()> on_time_jump);
+
   void onImu(const sensor_msgs::Imu& msg);
   void onRange(const sensor_msgs::Range& msg);
   void onMagneticField(const sensor_msgs::MagneticField& msg);
