@@ -113,7 +113,9 @@ filter:
 
 # --- Inputs and time ---------------------------------------------------------------------------
 camera_tf_wait_s: 2.0       # default 2 s (message time). How long to wait for tf base_frame ->
-                            # camera frame before using camera_fallback.
+                            # camera frame before using camera_fallback. Also the grace after
+                            # start (or a time-jump reset) in which inputs without tf or images
+                            # before the first IMU sample are ignored, not reported.
 # Fallback camera extrinsics, used only when tf has no base_frame -> camera frame transform after
 # camera_tf_wait_s. Default: unset (frames are dropped until tf has it). Both or neither; the pose
 # of the camera's optical frame in base_frame, rpy as static_transform_publisher's (fixed axes,
@@ -121,8 +123,8 @@ camera_tf_wait_s: 2.0       # default 2 s (message time). How long to wait for t
 # camera_fallback:
 #   xyz: [0.5, 0.0, -0.1]
 #   rpy_deg: [-90.0, 0.0, -90.0]
-max_future_s: 0.5           # default 0.5 s. Images stamped further ahead of the newest IMU
-                            # sample are rejected as "far in the future" (a clock problem).
+max_future_s: 0.5           # default 0.5 s. Images stamped further ahead of the newest stamp
+                            # of any input are rejected as "far ahead" (a clock problem).
 time_jump_s: 1.0            # default 1 s. Any input stamped this far behind the newest one
                             # (a looping bag) resets the estimator to the prior.
 camera_info_warn_s: 3.0     # default 3 s. Images without camera_info this long: warning.
