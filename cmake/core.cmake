@@ -13,6 +13,8 @@ add_library(beacon_landing_core
   src/core/imu_buffer.cpp
   src/core/landing_estimator.cpp)
 target_compile_options(beacon_landing_core PRIVATE ${BEACON_LANDING_WARNINGS})
+# Nothing reads errno after a math call: without it sqrt vectorises and sin/cos pairs fuse.
+target_compile_options(beacon_landing_core PRIVATE -fno-math-errno)
 target_link_libraries(beacon_landing_core ${OpenCV_LIBS})
 install(TARGETS beacon_landing_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

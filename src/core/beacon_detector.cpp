@@ -30,8 +30,9 @@ float median9(float* p) {
   return p[4];
 }
 
-/*! Accumulator wide enough for a block row of pixels and their squares: 32 bits hold the squares
- *  of a 512 pixel run of 8-bit data and let the compiler vectorise; 16-bit data needs 64. */
+/*! Accumulator wide enough for a block of pixels and their squares: 32 bits hold the squares of
+ *  the largest block (window_px <= 512, so 170 x 170 pixels) of 8-bit data and let the compiler
+ *  vectorise; 16-bit data needs 64. */
 template <typename Pixel>
 using BlockAccumulator = std::conditional_t<sizeof(Pixel) == 1, std::uint32_t, std::uint64_t>;
 
@@ -49,6 +50,11 @@ void BeaconDetector::reserve(int width, int height) {
     v->resize(blocks);
   block_sum_.resize(blocks);
   block_sum_sq_.resize(blocks);
+  block_max_.resize(blocks);
+  columns8_.resize(width);
+  columns16_.resize(width);
+  peak_flags_.resize(static_cast<size_t>(width));
+  hot_blocks_.reserve(static_cast<size_t>((width + block - 1) / block));
   const size_t pixels = static_cast<size_t>(width) * height;
   if (region_visited_.size() < pixels) region_visited_.assign(pixels, 0);
   region_stack_.reserve(static_cast<size_t>(config_.max_blob_area_px) * 4 + 16);
@@ -79,26 +85,47 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
     return reinterpret_cast<const Pixel*>(image.data + static_cast<size_t>(y) * image.step);
   };
 
-  // Pass 1: per-block sums, and the saturated pixel count for exposure control.
-  std::fill(block_sum_.begin(), block_sum_.begin() + bw * bh, 0.0);
-  std::fill(block_sum_sq_.begin(), block_sum_sq_.begin() + bw * bh, 0.0);
+  // Pass 1: per-block sums, maxima and the saturated pixel count for exposure control. Each
+  // block row is first summed down the columns, whole image rows at a time (one vectorised loop
+  // with no block structure), then across each block's columns.
+  using Accumulator = BlockAccumulator<Pixel>;
+  ColumnScratch<Accumulator, Pixel>& columns = [this]() -> ColumnScratch<Accumulator, Pixel>& {
+    if constexpr (sizeof(Pixel) == 1) return columns8_; else return columns16_;
+  }();
+  Accumulator* const col_sum = columns.sum.data();
+  Accumulator* const col_sum_sq = columns.sum_sq.data();
+  Pixel* const col_max = columns.max.data();
+  std::uint32_t* const col_saturated = columns.saturated.data();
   int saturated = 0;
-  for (int y = 0; y < h; ++y) {
-    const Pixel* r = row(y);
-    double* sums = &block_sum_[static_cast<size_t>(y / block) * bw];
-    double* sums_sq = &block_sum_sq_[static_cast<size_t>(y / block) * bw];
+  for (int by = 0; by < bh; ++by) {
+    std::fill(col_sum, col_sum + w, Accumulator{0});
+    std::fill(col_sum_sq, col_sum_sq + w, Accumulator{0});
+    std::fill(col_max, col_max + w, Pixel{0});
+    std::fill(col_saturated, col_saturated + w, 0u);
+    for (int y = by * block; y < std::min(h, (by + 1) * block); ++y) {
+      const Pixel* r = row(y);
+      for (int x = 0; x < w; ++x) {
+        const Accumulator v = r[x];
+        col_sum[x] += v;
+        col_sum_sq[x] += v * v;
+        col_max[x] = std::max(col_max[x], r[x]);
+        col_saturated[x] += r[x] >= saturated_value;
+      }
+    }
     for (int bx = 0; bx < bw; ++bx) {
       const int x_end = std::min(w, (bx + 1) * block);
-      BlockAccumulator<Pixel> s = 0, s2 = 0, saturated_here = 0;
+      Accumulator s = 0, s2 = 0;
+      Pixel m = 0;
       for (int x = bx * block; x < x_end; ++x) {
-        const BlockAccumulator<Pixel> v = r[x];
-        s += v;
-        s2 += v * v;
-        saturated_here += r[x] >= saturated_value;
+        s += col_sum[x];
+        s2 += col_sum_sq[x];
+        m = std::max(m, col_max[x]);
+        saturated += static_cast<int>(col_saturated[x]);
       }
-      saturated += static_cast<int>(saturated_here);
-      sums[bx] += static_cast<double>(s);
-      sums_sq[bx] += static_cast<double>(s2);
+      const size_t i = static_cast<size_t>(by) * bw + bx;
+      block_sum_[i] = static_cast<double>(s);
+      block_sum_sq_[i] = static_cast<double>(s2);
+      block_max_[i] = m;
     }
   }
   saturation_.saturated_pixels = saturated;
@@ -135,36 +162,48 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
     }
   }
 
-  // Pass 2: local maxima above the threshold. A bounded min-heap keeps the strongest, so ten
-  // thousand speckles cost a heap operation each, not a growing list.
+  // Pass 2: local maxima above the threshold. Blocks whose maximum is below it are skipped
+  // without a second look at their pixels; raster order is kept, so ties keep their winner.
+  // Within a block the local-maximum test is branch-free over a run (vectorised), so clutter
+  // costs a branch per maximum, not per bright pixel. A bounded min-heap keeps the strongest,
+  // so ten thousand speckles cost a comparison each, not a growing list.
   const size_t keep = static_cast<size_t>(config_.max_detections) * 4;
   candidates_.clear();
   auto weaker = [](const Candidate& a, const Candidate& b) { return a.amplitude > b.amplitude; };
+  std::uint8_t* const is_peak = peak_flags_.data();
+  int hot_row = -1;  // the block row hot_blocks_ lists the blocks of
   for (int y = 1; y < h - 1; ++y) {
     const Pixel* up = row(y - 1);
     const Pixel* r = row(y);
     const Pixel* down = row(y + 1);
     const int by = y / block;
-    for (int bx = 0; bx < bw; ++bx) {
+    if (by != hot_row) {
+      hot_row = by;
+      hot_blocks_.clear();
+      for (int bx = 0; bx < bw; ++bx) {
+        const size_t bi = static_cast<size_t>(by) * bw + bx;
+        if (block_max_[bi] >= block_threshold_[bi]) hot_blocks_.push_back(bx);
+      }
+    }
+    for (const int bx : hot_blocks_) {
       const size_t bi = static_cast<size_t>(by) * bw + bx;
       const float threshold = block_threshold_[bi];
+      // An integer pixel is at or above the threshold exactly when it reaches its ceiling.
+      const Pixel level = static_cast<Pixel>(std::ceil(threshold));
       const int x_begin = std::max(1, bx * block), x_end = std::min(w - 1, (bx + 1) * block);
-      // Most of a frame is background: one vectorisable maximum skips the whole run.
-      Pixel run_max = 0;
-      for (int x = x_begin; x < x_end; ++x) run_max = std::max(run_max, r[x]);
-      if (run_max < threshold) continue;
+      // Strict against earlier neighbours in raster order, non-strict against later ones:
+      // exactly one pixel of a flat plateau (a saturated blob) survives.
       for (int x = x_begin; x < x_end; ++x) {
         const Pixel v = r[x];
-        if (v < threshold) continue;
-        // Strict against earlier neighbours in raster order, non-strict against later ones:
-        // exactly one pixel of a flat plateau (a saturated blob) survives.
-        if (!(v > up[x - 1] && v > up[x] && v > up[x + 1] && v > r[x - 1] && v >= r[x + 1] &&
-              v >= down[x - 1] && v >= down[x] && v >= down[x + 1]))
-          continue;
+        is_peak[x] = (v >= level) & (v > up[x - 1]) & (v > up[x]) & (v > up[x + 1]) & (v > r[x - 1]) &
+                     (v >= r[x + 1]) & (v >= down[x - 1]) & (v >= down[x]) & (v >= down[x + 1]);
+      }
+      const double background = robust_mean_[bi] * full_scale;
+      for (int x = x_begin; x < x_end; ++x) {
+        if (!is_peak[x]) continue;
         // A light spreads over its neighbours (a PSF is wider than a pixel); a lone hot pixel
         // or a noise spike does not.
-        const double background = robust_mean_[bi] * full_scale;
-        const double excess = v - background;
+        const double excess = r[x] - background;
         const double support = (up[x] - background) + (down[x] - background) + (r[x - 1] - background) +
                                (r[x + 1] - background);
         if (support < config_.min_support * excess) continue;
@@ -200,13 +239,12 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
     int area = 0;
     bool saturated_blob = false;
     region_stack_.clear();
-    region_stack_.push_back(static_cast<int>(seed));
+    region_stack_.push_back(PixelXY{c.x, c.y});
     region_visited_[seed] = 1;
     visited_list_.push_back(static_cast<int>(seed));
     while (!region_stack_.empty() && area < config_.max_blob_area_px) {
-      const int idx = region_stack_.back();
+      const int px = region_stack_.back().x, py = region_stack_.back().y;
       region_stack_.pop_back();
-      const int px = idx % w, py = idx / w;
       const double v = row(py)[px];
       const double weight_v = v - background;
       sum_w += weight_v;
@@ -222,7 +260,7 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
         if (region_visited_[n_idx] || row(ny[k])[nx[k]] < region_floor) continue;
         region_visited_[n_idx] = 1;
         visited_list_.push_back(static_cast<int>(n_idx));
-        region_stack_.push_back(static_cast<int>(n_idx));
+        region_stack_.push_back(PixelXY{nx[k], ny[k]});
       }
     }
     // A small region's centroid is refined over its 5x5 surroundings: the half-maximum region of

@@ -36,45 +36,73 @@ Eigen::Matrix3d BeaconLikelihood::homography(double x, double y, double z, doubl
   return k_times_m_ * g;
 }
 
+void BeaconLikelihood::setBeacons(const std::vector<Eigen::Vector2d>& beacons) {
+  beacons_ = beacons;
+  const size_t n = beacons.size();
+  for (auto* v : {&beacon_x_, &beacon_y_, &depth_, &ideal_u_, &ideal_v_, &distance_sq_, &cost_}) v->resize(n);
+  for (size_t b = 0; b < n; ++b) {
+    beacon_x_[b] = beacons[b].x();
+    beacon_y_[b] = beacons[b].y();
+  }
+}
+
 void BeaconLikelihood::accumulate(const NearestLightField& field, const LikelihoodParameters& lp,
                                   ParticleSet* particles) const {
   const double cap = field.cap();
-  const double unseen_cost = robustCost(cap, lp.p_px, lp.q);
+  // An unseen beacon is scored at the cap: sqrt(cap * cap) == cap in IEEE arithmetic, so it
+  // costs exactly the cost of the cap.
+  const double cap_sq = cap * cap;
   // The reverse term covers the strongest lights only (one bit each); the field is built from
   // the strongest first, so these are lights 0..63.
   const int claimable = std::min(field.lightCount(), 64);
   const double radius_sq = lp.match_radius_px * lp.match_radius_px;
+  const double p = lp.p_px, q = lp.q;
   const int n = particles->size();
-  const size_t beacon_count = beacons_.size();
+  const int beacon_count = static_cast<int>(beacons_.size());
+  const double* bx = beacon_x_.data();
+  const double* by = beacon_y_.data();
+  double* depth = depth_.data();
+  double* u = ideal_u_.data();
+  double* v = ideal_v_.data();
+  double* d_sq = distance_sq_.data();
+  double* cost = cost_.data();
   for (int i = 0; i < n; ++i) {
     const Eigen::Matrix3d h =
         homography(particles->x[i], particles->y[i], particles->z[i], particles->yaw[i]);
-    double cost = 0.0;
-    std::uint64_t claimed = 0;
-    for (size_t b = 0; b < beacon_count; ++b) {
-      const double bx = beacons_[b].x(), by = beacons_[b].y();
-      const double w = h(2, 0) * bx + h(2, 1) * by + h(2, 2);
-      if (w < kMinDepthM) {
-        cost += unseen_cost;
-        continue;
-      }
+    // Three stages per particle: the projections and the robust costs are branch-free loops the
+    // compiler vectorises; only the lookups in between branch. A beacon behind the camera gets
+    // a meaningless projection in stage 1 that stage 2 never reads.
+    const double h00 = h(0, 0), h01 = h(0, 1), h02 = h(0, 2), h10 = h(1, 0), h11 = h(1, 1), h12 = h(1, 2),
+                 h20 = h(2, 0), h21 = h(2, 1), h22 = h(2, 2);
+    for (int b = 0; b < beacon_count; ++b) {
+      const double w = h20 * bx[b] + h21 * by[b] + h22;
       const double inv_w = 1.0 / w;
-      const double u = (h(0, 0) * bx + h(0, 1) * by + h(0, 2)) * inv_w;
-      const double v = (h(1, 0) * bx + h(1, 1) * by + h(1, 2)) * inv_w;
-      if (!camera_->idealIsInImage(u, v)) {
-        cost += unseen_cost;
-        continue;
-      }
+      depth[b] = w;
+      u[b] = (h00 * bx[b] + h01 * by[b] + h02) * inv_w;
+      v[b] = (h10 * bx[b] + h11 * by[b] + h12) * inv_w;
+    }
+    std::uint64_t claimed = 0;
+    for (int b = 0; b < beacon_count; ++b) {
+      d_sq[b] = cap_sq;
+      if (!(depth[b] >= kMinDepthM) || !camera_->idealIsInImage(u[b], v[b])) continue;
       int light;
-      const double d_sq = field.nearestSquared(u, v, &light);
-      cost += robustCost(std::sqrt(d_sq), lp.p_px, lp.q);
-      // Branch-free: whether a beacon claims its light is data-dependent and mispredicts, and a
-      // mispredicted branch here would wait for the square root and the division above.
-      const bool claims = (d_sq <= radius_sq) & (static_cast<unsigned>(light) < 64u);
+      d_sq[b] = field.nearestSquared(u[b], v[b], &light);
+      // Branch-free: whether a beacon claims its light is data-dependent and mispredicts.
+      const bool claims = (d_sq[b] <= radius_sq) & (static_cast<unsigned>(light) < 64u);
       claimed |= std::uint64_t{claims} << (static_cast<unsigned>(light) & 63u);
     }
+    if (q == 1.0) {
+      for (int b = 0; b < beacon_count; ++b) {
+        const double d = std::sqrt(d_sq[b]);
+        cost[b] = d / (d + p);
+      }
+    } else {
+      for (int b = 0; b < beacon_count; ++b) cost[b] = robustCost(std::sqrt(d_sq[b]), p, q);
+    }
+    double total = 0.0;  // summed in beacon order, as a scalar loop would
+    for (int b = 0; b < beacon_count; ++b) total += cost[b];
     const int unexplained = claimable - __builtin_popcountll(claimed);
-    particles->log_weight[i] -= lp.gain * (cost + lp.unexplained_light_cost * unexplained);
+    particles->log_weight[i] -= lp.gain * (total + lp.unexplained_light_cost * unexplained);
   }
 }
 

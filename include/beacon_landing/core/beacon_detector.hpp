@@ -53,12 +53,34 @@ class BeaconDetector {
   // Per-block statistics and the threshold derived from them (one entry per block).
   std::vector<float> block_mean_, block_std_, block_threshold_, robust_mean_, robust_std_;
   std::vector<double> block_sum_, block_sum_sq_;
+  std::vector<std::uint16_t> block_max_;
+  /*! Per image column, pass 1's sums, maximum and saturated count down one block row. */
+  template <typename Accumulator, typename Pixel>
+  struct ColumnScratch {
+    std::vector<Accumulator> sum, sum_sq;
+    std::vector<Pixel> max;
+    std::vector<std::uint32_t> saturated;
+    void resize(int width) {
+      const size_t n = static_cast<size_t>(width);
+      sum.resize(n);
+      sum_sq.resize(n);
+      max.resize(n);
+      saturated.resize(n);
+    }
+  };
+  ColumnScratch<std::uint32_t, std::uint8_t> columns8_;
+  ColumnScratch<std::uint64_t, std::uint16_t> columns16_;
+  std::vector<std::uint8_t> peak_flags_;  // pass 2: local-maximum flags of a run, per column
+  std::vector<int> hot_blocks_;          // pass 2: blocks of a block row that reach their threshold
   struct Candidate {
     float amplitude;
     int x, y;
   };
   std::vector<Candidate> candidates_;
-  std::vector<int> region_stack_;
+  struct PixelXY {
+    int x, y;
+  };
+  std::vector<PixelXY> region_stack_;  // coordinates, not indices: no division per pixel
   std::vector<int> visited_list_;
   std::vector<std::uint8_t> region_visited_;
 };

@@ -39,7 +39,7 @@ struct BeaconMatch {
 
 class BeaconLikelihood {
  public:
-  void setBeacons(const std::vector<Eigen::Vector2d>& beacons) { beacons_ = beacons; }
+  void setBeacons(const std::vector<Eigen::Vector2d>& beacons);
 
   /*! Per frame: the parts of the projection that all particles share (roll and pitch come
    *  from the IMU, so only yaw and position differ between particles). */
@@ -64,6 +64,9 @@ class BeaconLikelihood {
   Eigen::Matrix3d homography(double x, double y, double z, double yaw) const;
 
   std::vector<Eigen::Vector2d> beacons_;
+  std::vector<double> beacon_x_, beacon_y_;  // the beacons again, one array per coordinate
+  // Per-particle scratch of accumulate(), one entry per beacon.
+  mutable std::vector<double> depth_, ideal_u_, ideal_v_, distance_sq_, cost_;
   const CameraModel* camera_ = nullptr;
   Eigen::Matrix3d k_times_m_ = Eigen::Matrix3d::Identity();  // K * R_bc^T * R_pr^T
   Eigen::Vector3d camera_offset_ = Eigen::Vector3d::Zero();   // R_pr * t_bc

@@ -31,17 +31,19 @@ class NearestLightField {
     if (!(fu >= 0.0 && fv >= 0.0 && fu < cols_ && fv < rows_)) return cap_sq_;
     const int cell = static_cast<int>(fv) * cols_ + static_cast<int>(fu);
     double best = cap_sq_;
+    int best_index = -1;
     const CellLight* const end = cell_lights_.data() + cell_start_[cell + 1];
     for (const CellLight* c = cell_lights_.data() + cell_start_[cell]; c < end; ++c) {
       // Sorted by the distance to the cell: no later light can come nearer than this one's bound.
       if (c->near_sq >= best) break;
       const double du = c->u - u, dv = c->v - v;
       const double d2 = du * du + dv * dv;
-      if (d2 < best) {
-        best = d2;
-        *index = c->index;
-      }
+      // Selects, not a branch: which light wins is data-dependent and would mispredict.
+      const bool nearer = d2 < best;
+      best = nearer ? d2 : best;
+      best_index = nearer ? c->index : best_index;
     }
+    *index = best_index;
     return best;
   }
 
