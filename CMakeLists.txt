@@ -17,8 +17,10 @@ find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(yaml-cpp REQUIRED)
 
-add_message_files(FILES BeaconDetection.msg BeaconDetections.msg EstimatorStatus.msg)
+add_message_files(FILES BeaconDetection.msg BeaconDetections.msg EstimatorStatus.msg ApproachGuidance.msg)
 generate_messages(DEPENDENCIES std_msgs)
+# Run-time tunables (the .cfg's shebang needs Debian's python3 first on PATH).
+generate_dynamic_reconfigure_options(cfg/LandingEstimator.cfg)
 
 catkin_package(
   INCLUDE_DIRS include

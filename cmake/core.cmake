@@ -11,6 +11,8 @@ add_library(beacon_landing_core
   src/core/pose_refiner.cpp
   src/core/pose_hypotheses.cpp
   src/core/imu_buffer.cpp
+  src/core/approach_guidance.cpp
+  src/core/integrity_monitor.cpp
   src/core/landing_estimator.cpp)
 target_compile_options(beacon_landing_core PRIVATE ${BEACON_LANDING_WARNINGS})
 target_link_libraries(beacon_landing_core ${OpenCV_LIBS})

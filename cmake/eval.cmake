@@ -5,7 +5,8 @@ add_library(beacon_landing_eval
   src/eval/accuracy_report.cpp
   src/eval/report_render.cpp
   src/eval/frame_csv.cpp
-  src/eval/cramer_rao.cpp)
+  src/eval/cramer_rao.cpp
+  src/eval/integrity_stats.cpp)
 target_compile_options(beacon_landing_eval PRIVATE ${BEACON_LANDING_WARNINGS})
 target_link_libraries(beacon_landing_eval beacon_landing_core)
 install(TARGETS beacon_landing_eval

@@ -5,11 +5,15 @@ add_library(beacon_landing_ros
   src/ros/estimator_pipeline.cpp
   src/ros/node_handle_parameter_reader.cpp
   src/ros/output_messages.cpp
+  src/ros/input_diagnostics.cpp
+  src/ros/vision_pose_bridge.cpp
+  src/ros/estimator_reconfigure.cpp
   src/ros/landing_estimator_ros.cpp)
 target_compile_options(beacon_landing_ros PRIVATE ${BEACON_LANDING_WARNINGS})
 target_link_libraries(beacon_landing_ros beacon_landing_params beacon_landing_core
   ${catkin_LIBRARIES} ${OpenCV_LIBS})
-add_dependencies(beacon_landing_ros ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+add_dependencies(beacon_landing_ros ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp
+  ${PROJECT_NAME}_gencfg)
 
 add_library(beacon_landing_nodelets src/nodelets/landing_estimator_nodelet.cpp)
 target_compile_options(beacon_landing_nodelets PRIVATE ${BEACON_LANDING_WARNINGS})
@@ -21,12 +25,18 @@ target_compile_options(landing_estimator_node PRIVATE ${BEACON_LANDING_WARNINGS}
 target_link_libraries(landing_estimator_node beacon_landing_ros ${catkin_LIBRARIES})
 add_dependencies(landing_estimator_node ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
 
-install(TARGETS beacon_landing_ros beacon_landing_nodelets landing_estimator_node
+# The autopilot bridge (launch/mavros_bridge.launch).
+add_executable(vision_pose_bridge src/tools/vision_pose_bridge_node.cpp)
+target_compile_options(vision_pose_bridge PRIVATE ${BEACON_LANDING_WARNINGS})
+target_link_libraries(vision_pose_bridge beacon_landing_ros ${catkin_LIBRARIES})
+add_dependencies(vision_pose_bridge ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS beacon_landing_ros beacon_landing_nodelets landing_estimator_node vision_pose_bridge
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(FILES launch/landing_estimator.launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/launch)
+install(FILES launch/landing_estimator.launch launch/mavros_bridge.launch launch/demo.launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/launch)
 install(FILES config/landing_estimator.yaml config/landing.rviz
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
 
@@ -62,6 +72,23 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_landing_estimator_ros ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp
     synthetic_input_publisher beacon_landing_nodelets)
   add_rostest(test/ros/landing_estimator_node.test DEPENDENCIES test_landing_estimator_ros landing_estimator_node)
+
+  add_rostest_gtest(test_estimator_outputs test/ros/estimator_outputs.test test/ros/test_estimator_outputs.cpp)
+  target_compile_options(test_estimator_outputs PRIVATE ${BEACON_LANDING_WARNINGS})
+  target_link_libraries(test_estimator_outputs ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+  add_dependencies(test_estimator_outputs ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp
+    synthetic_input_publisher beacon_landing_nodelets)
+
+  add_rostest_gtest(test_reconfigure test/ros/reconfigure.test test/ros/test_reconfigure.cpp)
+  target_compile_options(test_reconfigure PRIVATE ${BEACON_LANDING_WARNINGS})
+  target_link_libraries(test_reconfigure ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+  add_dependencies(test_reconfigure ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp
+    synthetic_input_publisher beacon_landing_nodelets)
+
+  add_rostest_gtest(test_vision_pose_bridge test/ros/vision_pose_bridge.test test/ros/test_vision_pose_bridge.cpp)
+  target_compile_options(test_vision_pose_bridge PRIVATE ${BEACON_LANDING_WARNINGS})
+  target_link_libraries(test_vision_pose_bridge ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+  add_dependencies(test_vision_pose_bridge vision_pose_bridge)
 
   add_rostest_gtest(test_bad_parameters test/ros/bad_parameters.test test/ros/test_bad_parameters.cpp)
   target_compile_options(test_bad_parameters PRIVATE ${BEACON_LANDING_WARNINGS})

@@ -111,6 +111,17 @@ filter:
   centroid_sigma_px: 0.3    # default 0.3 px. Detector centroid noise assumed by the refinement.
   refine_prior_inflation: 4.0    # default 4. Scale of the particle covariance used as its prior.
 
+# --- Integrity (~status integrity_* fields; see README "Integrity") ----------------------------
+integrity:
+  confidence: 0.999         # default 0.999. The protection levels bound the position error with
+                            # this probability when the measurements are fault-free.
+  false_alarm_probability: 0.001   # default 0.001. Of the chi-square test on the residuals.
+  residual_sigma_px: 0.5    # default 0.5 px. Expected reprojection residual per image axis of a
+                            # matched beacon, fault-free (centroid noise plus model errors).
+  min_matched_fraction: 0.6 # default 0.6 of the visible beacons matched for integrity.
+  min_matched: 4            # default 4 (at least 4). Fewer matched beacons: no integrity.
+  covariance_inflation: 1.0 # default 1. Scale on the pose covariance's sigmas in the levels.
+
 # --- Inputs and time ---------------------------------------------------------------------------
 camera_tf_wait_s: 2.0       # default 2 s (message time). How long to wait for tf base_frame ->
                             # camera frame before using camera_fallback.
@@ -129,3 +140,31 @@ camera_info_warn_s: 3.0     # default 3 s. Images without camera_info this long:
 
 # --- Output ---------------------------------------------------------------------------------
 particles_rate_hz: 5.0      # default 5 Hz. Cap on ~particles; 0 publishes every frame.
+# Approach guidance on ~guidance (beacon_landing/ApproachGuidance).
+guidance:
+  glide_slope_deg: 3.0      # default 3 deg, in (0, 15]. Slope of the glide path.
+  aim_point_x_m: 0.0        # default 0 m. Where the glide path meets the ground, on the
+                            # centreline (runway x; 0 is the landing point).
+  localizer_x_m: 1000.0     # default 1000 m, beyond aim_point_x_m. Virtual localizer antenna on
+                            # the centreline for the angular lateral deviation.
+  min_angular_range_m: 30.0 # default 30 m. Closer to the aim point (or past it) the angular
+                            # deviations are not reported (angular_valid false), as they diverge.
+
+# --- Diagnostics (/diagnostics through diagnostic_updater) ----------------------------------
+diagnostics:
+  hardware_id: none         # default "none". Reported as the hardware id (e.g. the camera's serial).
+  # Expected input rates, Hz: outside [min, max] the input's task is WARN (diagnostic_updater's
+  # FrequencyStatus with 10 % tolerance; no messages at all is ERROR).
+  camera_min_hz: 15.0       # default 15 Hz
+  camera_max_hz: 60.0       # default 60 Hz
+  imu_min_hz: 50.0          # default 50 Hz
+  imu_max_hz: 1000.0        # default 1000 Hz
+  altimeter_min_hz: 5.0     # default 5 Hz
+  altimeter_max_hz: 100.0   # default 100 Hz
+  magnetometer_min_hz: 5.0  # default 5 Hz
+  magnetometer_max_hz: 200.0  # default 200 Hz
+  # now - header.stamp of every input message outside [min, max] s: WARN (clock or queueing).
+  min_stamp_delay_s: -0.05  # default -0.05 s (a stamp slightly in the future is clock jitter)
+  max_stamp_delay_s: 0.25   # default 0.25 s
+  position_sigma_warn_m: 5.0    # default 5 m. Position sigma (sqrt of the trace) above: WARN.
+  position_sigma_error_m: 25.0  # default 25 m, at least the warn level. Above: ERROR.

@@ -14,7 +14,26 @@ uint32 visible_beacons            # beacons the estimate projects inside the ima
 uint32 matched_beacons            # of those, with a detection within the match radius
 float32 mean_match_distance_px    # mean distance of matched beacons to their nearest detection
 float32 processing_time_ms        # time spent in the estimator core for this frame
-float32 latency_ms                # image callback entry to pose publication, measured in the node
+float32 latency_ms                # image callback entry to ~pose publication (the node's own share)
+float32 stamp_latency_ms          # image header.stamp to ~pose publication (now - stamp): includes
+                                  # exposure-to-driver, transport and queueing; what an autopilot sees
 float32 distance_to_landing_point_m   # horizontal distance of the base frame to the runway origin
 float32 position_sigma_m          # sqrt of the trace of the position covariance
 float32 yaw_sigma_deg
+
+# Integrity (README "Integrity"): consistency of this frame's lights with the estimate.
+bool integrity_ok
+uint8 INTEGRITY_OK=0
+uint8 INTEGRITY_NOT_TRACKING=1
+uint8 INTEGRITY_TOO_FEW_MATCHED=2
+uint8 INTEGRITY_LOW_MATCHED_FRACTION=3
+uint8 INTEGRITY_RESIDUALS_TOO_LARGE=4
+uint8 integrity_verdict
+string integrity_verdict_name
+float32 matched_fraction              # matched / visible beacons under the estimate
+float32 residual_chi_square           # sum of squared residuals / integrity/residual_sigma_px^2
+uint32 residual_degrees_of_freedom    # 2 per matched beacon minus 6
+float32 residual_chi_square_threshold # at integrity/false_alarm_probability
+float32 rms_residual_px
+float32 horizontal_protection_level_m # at integrity/confidence
+float32 vertical_protection_level_m

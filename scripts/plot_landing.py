@@ -33,14 +33,14 @@ MIN_PLOT_DISTANCE_M = 0.5
 
 
 def read_frames(path):
-    """Columns of the CSV as numpy arrays (floats, NaN for empty cells; 'state' as strings)."""
+    """Columns of the CSV as numpy arrays (floats, NaN for empty cells; the text columns as strings)."""
     with open(path, newline="") as stream:
         rows = list(csv.DictReader(stream))
     if not rows:
         sys.exit("plot_landing: %s has no frames" % path)
     columns = {}
     for name in rows[0].keys():
-        if name == "state":
+        if name in ("state", "integrity_verdict"):
             columns[name] = np.array([row[name] for row in rows])
         else:
             columns[name] = np.array([float(row[name]) if row[name] else np.nan for row in rows])

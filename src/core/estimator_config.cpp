@@ -106,6 +106,13 @@ bool EstimatorConfig::validate(std::string* error) const {
   c.inRange("filter/refine_prior_inflation", filter.refine_prior_inflation, 1.0, 1000.0);
   c.inRange("filter/imu_max_extrapolation_s", filter.imu_max_extrapolation_s, 0.0, 1.0);
 
+  c.inRange("integrity/confidence", integrity.confidence, 0.5, 1.0 - 1e-9);
+  c.inRange("integrity/false_alarm_probability", integrity.false_alarm_probability, 1e-9, 0.5);
+  c.positive("integrity/residual_sigma_px", integrity.residual_sigma_px);
+  c.inRange("integrity/min_matched_fraction", integrity.min_matched_fraction, 0.0, 1.0);
+  c.inRange("integrity/min_matched", integrity.min_matched, 4, 1000);
+  c.inRange("integrity/covariance_inflation", integrity.covariance_inflation, 1.0, 1000.0);
+
   c.finite("initial_pose/x", prior.x);
   c.finite("initial_pose/y", prior.y);
   c.finite("initial_pose/z", prior.z);

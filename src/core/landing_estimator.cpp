@@ -60,7 +60,8 @@ class LandingEstimator::Impl {
         detector_(config.detector),
         motion_(config.filter),
         altimeter_(config.filter),
-        heading_(config.filter, config.runway.azimuth_rad, config.magnetic_declination_rad) {
+        heading_(config.filter, config.runway.azimuth_rad, config.magnetic_declination_rad),
+        integrity_(config.integrity) {
     beacons_.setBeacons(config.runway.beacons);
     particles_.resize(config.filter.particle_count);
     detections_.reserve(static_cast<size_t>(config.detector.max_detections));
@@ -126,6 +127,33 @@ class LandingEstimator::Impl {
     detector_.reserve(camera.width(), camera.height());
     refiner_.setGeometry(camera_, base_to_camera_, config_.runway.beacons);
     hypotheses_.setGeometry(camera_, base_to_camera_, config_.runway.beacons);
+    return true;
+  }
+
+  bool reconfigure(const EstimatorConfig& requested, std::string* error) {
+    EstimatorConfig next = config_;  // the runway, the prior and the seed are not tunables
+    next.detector = requested.detector;
+    next.filter = requested.filter;
+    next.integrity = requested.integrity;
+    if (!next.validate(error)) return false;
+    if (next.filter.particle_count != config_.filter.particle_count) {
+      *error = "filter/particle_count cannot change while running";
+      return false;
+    }
+    if (has_camera_ && next.detector.window_px > std::min(camera_.width(), camera_.height())) {
+      *error = "detector/window_px = " + std::to_string(next.detector.window_px) + " is larger than the " +
+               std::to_string(camera_.width()) + "x" + std::to_string(camera_.height()) + " image";
+      return false;
+    }
+    config_ = next;
+    detector_ = BeaconDetector(config_.detector);
+    if (has_camera_) detector_.reserve(camera_.width(), camera_.height());
+    detections_.reserve(static_cast<size_t>(config_.detector.max_detections));
+    ideal_lights_.reserve(static_cast<size_t>(config_.detector.max_detections));
+    motion_ = MotionModel(config_.filter);
+    altimeter_ = AltimeterLikelihood(config_.filter);
+    heading_ = HeadingLikelihood(config_.filter, config_.runway.azimuth_rad, config_.magnetic_declination_rad);
+    integrity_ = IntegrityMonitor(config_.integrity);
     return true;
   }
 
@@ -221,6 +249,7 @@ class LandingEstimator::Impl {
     last_frame_stamp_ = image.stamp;
 
     fillResult(image.stamp, imu_ypr, attitude.roll_pitch_variance, ess, match, result);
+    checkIntegrity(result);
     result->processing_time_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return InputVerdict::kAccepted;
@@ -397,6 +426,15 @@ class LandingEstimator::Impl {
     r->reseeded = reseeded_;
   }
 
+  void checkIntegrity(FrameResult* r) const {
+    Eigen::Isometry3d runway_to_base = Eigen::Isometry3d::Identity();
+    runway_to_base.linear() = r->pose.orientation.normalized().toRotationMatrix();
+    runway_to_base.translation() = r->pose.position;
+    r->integrity = integrity_.evaluate(state_ == EstimatorState::kTracking, runway_to_base,
+                                       r->pose.covariance.topLeftCorner<3, 3>(), camera_, base_to_camera_,
+                                       config_.runway.beacons, ideal_lights_, config_.filter.match_radius_px);
+  }
+
   void particlePoses(std::vector<Eigen::Vector3d>* positions, std::vector<double>* yaws) const {
     positions->resize(static_cast<size_t>(particles_.size()));
     yaws->resize(static_cast<size_t>(particles_.size()));
@@ -422,6 +460,7 @@ class LandingEstimator::Impl {
   MotionModel motion_;
   AltimeterLikelihood altimeter_;
   HeadingLikelihood heading_;
+  IntegrityMonitor integrity_;
   ParticleSet particles_;
   CloudMoments moments_;
   FastRandom rng_;
@@ -469,6 +508,9 @@ void LandingEstimator::reseed(const Eigen::Vector3d& position, double yaw_rad, c
   impl_->usable_streak_ = impl_->poor_streak_ = 0;
 }
 void LandingEstimator::reset() { impl_->reset(); }
+bool LandingEstimator::reconfigure(const EstimatorConfig& config, std::string* error) {
+  return impl_->reconfigure(config, error);
+}
 EstimatorState LandingEstimator::state() const { return impl_->state_; }
 const std::vector<Detection>& LandingEstimator::lastDetections() const { return impl_->detections_; }
 void LandingEstimator::particlePoses(std::vector<Eigen::Vector3d>* positions, std::vector<double>* yaws) const {

@@ -198,6 +198,7 @@ AccuracyReport computeAccuracyReport(const std::vector<EstimateSample>& estimate
   report.pitch = angleStats(scored, 1);
   report.yaw = angleStats(scored, 2);
   report.convergence = convergence(scored);
+  report.integrity = computeIntegrityStats(scored);
   return report;
 }
 

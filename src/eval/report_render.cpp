@@ -66,6 +66,16 @@ std::string convergenceLine(const ConvergenceStats& convergence) {
                 convergence.converged_stamp);
 }
 
+std::string integrityLine(const IntegrityStats& integrity) {
+  const double available =
+      integrity.frames_tracked > 0 ? 100.0 * integrity.frames_integrity_ok / integrity.frames_tracked : 0.0;
+  return format("Integrity (%d tracked frames): available %.1f%%, missed alarms %d (horizontal %d, vertical %d), "
+                "alarms %d of which false %d; median HPL %.2f m, VPL %.2f m\n",
+                integrity.frames_tracked, available, integrity.missed_alarms, integrity.missed_alarms_horizontal,
+                integrity.missed_alarms_vertical, integrity.alarms, integrity.false_alarms, integrity.median_hpl_m,
+                integrity.median_vpl_m);
+}
+
 /*! Writes `key=value` lines. */
 class KeyValueWriter {
  public:
@@ -115,6 +125,7 @@ std::string renderTable(const AccuracyReport& report) {
   text += format("Error within 3 sigma of the published covariance (%d tracked frames): x %s, y %s, z %s, all three %s\n",
                  sigma.frames, percent(sigma.axisFraction(0)).c_str(), percent(sigma.axisFraction(1)).c_str(),
                  percent(sigma.axisFraction(2)).c_str(), percent(sigma.allAxesFraction()).c_str());
+  text += integrityLine(report.integrity);
   return text + frameSummary(report);
 }
 
@@ -148,6 +159,15 @@ std::string renderKeyValues(const AccuracyReport& report) {
     out.add("convergence.time_s", report.convergence.time_s);
   }
   out.addThreeSigma("within_3sigma", report.three_sigma);
+  out.add("integrity.frames_tracked", report.integrity.frames_tracked);
+  out.add("integrity.frames_ok", report.integrity.frames_integrity_ok);
+  out.add("integrity.missed_alarms", report.integrity.missed_alarms);
+  out.add("integrity.missed_alarms_horizontal", report.integrity.missed_alarms_horizontal);
+  out.add("integrity.missed_alarms_vertical", report.integrity.missed_alarms_vertical);
+  out.add("integrity.alarms", report.integrity.alarms);
+  out.add("integrity.false_alarms", report.integrity.false_alarms);
+  out.add("integrity.median_hpl_m", report.integrity.median_hpl_m);
+  out.add("integrity.median_vpl_m", report.integrity.median_vpl_m);
 
   for (const BandStats& band : report.bands) {
     const std::string prefix = "band." + bandName(band.band);

@@ -154,6 +154,38 @@ void loadFilter(KeyLoader& keys, FilterConfig* c) {
   keys.number("filter/imu_max_extrapolation_s", &c->imu_max_extrapolation_s);
 }
 
+void loadIntegrity(KeyLoader& keys, IntegrityConfig* c) {
+  keys.number("integrity/confidence", &c->confidence);
+  keys.number("integrity/false_alarm_probability", &c->false_alarm_probability);
+  keys.number("integrity/residual_sigma_px", &c->residual_sigma_px);
+  keys.number("integrity/min_matched_fraction", &c->min_matched_fraction);
+  keys.integer("integrity/min_matched", &c->min_matched);
+  keys.number("integrity/covariance_inflation", &c->covariance_inflation);
+}
+
+void loadRateRange(KeyLoader& keys, const std::string& input, RateRange* range) {
+  const std::string min_key = "diagnostics/" + input + "_min_hz", max_key = "diagnostics/" + input + "_max_hz";
+  keys.number(min_key, &range->min_hz);
+  keys.atLeast(min_key, range->min_hz, 0.0);
+  keys.number(max_key, &range->max_hz);
+  keys.atLeast(max_key, range->max_hz, range->min_hz);
+}
+
+void loadDiagnostics(KeyLoader& keys, DiagnosticsOptions* d) {
+  keys.text("diagnostics/hardware_id", &d->hardware_id);
+  loadRateRange(keys, "camera", &d->camera);
+  loadRateRange(keys, "imu", &d->imu);
+  loadRateRange(keys, "altimeter", &d->altimeter);
+  loadRateRange(keys, "magnetometer", &d->magnetometer);
+  keys.number("diagnostics/min_stamp_delay_s", &d->min_stamp_delay_s);
+  keys.number("diagnostics/max_stamp_delay_s", &d->max_stamp_delay_s);
+  keys.atLeast("diagnostics/max_stamp_delay_s", d->max_stamp_delay_s, d->min_stamp_delay_s);
+  keys.number("diagnostics/position_sigma_warn_m", &d->position_sigma_warn_m);
+  keys.positive("diagnostics/position_sigma_warn_m", d->position_sigma_warn_m);
+  keys.number("diagnostics/position_sigma_error_m", &d->position_sigma_error_m);
+  keys.atLeast("diagnostics/position_sigma_error_m", d->position_sigma_error_m, d->position_sigma_warn_m);
+}
+
 void loadPrior(KeyLoader& keys, PriorConfig* c) {
   keys.number("initial_pose/x", &c->x);
   keys.number("initial_pose/y", &c->y);
@@ -175,6 +207,7 @@ bool loadEstimatorConfig(const ParameterReader& reader, EstimatorConfig* config,
   loadPrior(keys, &loaded.prior);
   loadDetector(keys, &loaded.detector);
   loadFilter(keys, &loaded.filter);
+  loadIntegrity(keys, &loaded.integrity);
   int seed = static_cast<int>(loaded.random_seed);
   keys.integer("random_seed", &seed);
   keys.atLeast("random_seed", seed, 0);
@@ -242,6 +275,16 @@ bool loadOutputOptions(const ParameterReader& reader, const PipelineOptions& pip
   keys.atLeast("particles_rate_hz", loaded.particles_rate_hz, 0.0);
   keys.number("camera_info_warn_s", &loaded.camera_info_warn_s);
   keys.positive("camera_info_warn_s", loaded.camera_info_warn_s);
+  keys.number("guidance/glide_slope_deg", &loaded.guidance.glide_slope_deg);
+  keys.number("guidance/aim_point_x_m", &loaded.guidance.aim_point_x_m);
+  keys.number("guidance/localizer_x_m", &loaded.guidance.localizer_x_m);
+  keys.number("guidance/min_angular_range_m", &loaded.guidance.min_angular_range_m);
+  loadDiagnostics(keys, &loaded.diagnostics);
+  std::string invalid;
+  if (keys.ok() && !loaded.guidance.validate(&invalid)) {
+    *error = "invalid parameter: " + invalid;
+    return false;
+  }
   if (!keys.ok()) return false;
   *options = loaded;
   return true;

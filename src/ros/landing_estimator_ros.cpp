@@ -7,7 +7,6 @@
 
 #include "beacon_landing/params/config_loader.hpp"
 #include "beacon_landing/ros/node_handle_parameter_reader.hpp"
-#include "beacon_landing/ros/output_messages.hpp"
 
 namespace beacon_landing {
 
@@ -55,11 +54,16 @@ bool LandingEstimatorRos::start() {
   particles_pub_ = private_nh_.advertise<geometry_msgs::PoseArray>("particles", 1);
   detections_pub_ = private_nh_.advertise<BeaconDetections>("detections", 10);
   status_pub_ = private_nh_.advertise<EstimatorStatus>("status", 10);
+  guidance_pub_ = private_nh_.advertise<ApproachGuidance>("guidance", 10);
   markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("runway_markers", 1, true);
   markers_pub_.publish(runwayMarkers(config.runway, pipeline_options_.runway_frame));
   private_image_transport_ = std::make_unique<image_transport::ImageTransport>(private_nh_);
   debug_image_pub_ = private_image_transport_->advertise("debug_image", 1);
 
+  diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh_, private_nh_, name_);
+  diagnostics_->setHardwareID(output_options_.diagnostics.hardware_id);
+  diagnostics_->add("landing estimator", this, &LandingEstimatorRos::produceDiagnostics);
+  input_diagnostics_ = std::make_unique<InputDiagnostics>(diagnostics_.get(), output_options_.diagnostics);
   image_transport_ = std::make_unique<image_transport::ImageTransport>(nh_);
   const image_transport::TransportHints hints("raw", ros::TransportHints(), private_nh_);
   image_filter_.subscribe(*image_transport_, "camera/image_raw", kImageQueue, hints);
@@ -72,9 +76,10 @@ bool LandingEstimatorRos::start() {
   camera_sync_->registerCallback(
       boost::bind(&LandingEstimatorRos::onCamera, this, boost::placeholders::_1, boost::placeholders::_2));
   image_filter_.registerCallback(
-      boost::function<void(const sensor_msgs::ImageConstPtr&)>([this](const sensor_msgs::ImageConstPtr&) {
+      boost::function<void(const sensor_msgs::ImageConstPtr&)>([this](const sensor_msgs::ImageConstPtr& image) {
         ++received_["image"];
         ++images_since_pair_;
+        input_diagnostics_->tick(InputDiagnostics::Input::kCamera, image->header.stamp);
       }));
   info_filter_.registerCallback(boost::function<void(const sensor_msgs::CameraInfoConstPtr&)>(
       [this](const sensor_msgs::CameraInfoConstPtr&) {
@@ -93,9 +98,21 @@ bool LandingEstimatorRos::start() {
                      {"magnetometer", magnetometer_sub_.getTopic()},
                      {"initialpose", initial_pose_sub_.getTopic()}};
 
-  diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh_, private_nh_, name_);
-  diagnostics_->setHardwareID("none");
-  diagnostics_->add("landing estimator", this, &LandingEstimatorRos::produceDiagnostics);
+  reconfigure_ = std::make_unique<EstimatorReconfigure>(
+      private_nh_, config,
+      [this](const EstimatorConfig& requested, std::string* problem) {
+        return pipeline_->estimator().reconfigure(requested, problem);
+      },
+      [this](const std::string& problem) {
+        if (problem.empty()) {
+          ++reconfigurations_;
+          NODELET_INFO("dynamic_reconfigure: new tunables take effect from the next frame");
+        } else {
+          ++rejected_reconfigurations_;
+          NODELET_WARN("dynamic_reconfigure: request refused, the running values stay: %s", problem.c_str());
+        }
+      });
+
   last_report_time_ = last_pair_time_ = ros::WallTime::now();
   timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { onTimer(); });
 
@@ -120,16 +137,19 @@ void LandingEstimatorRos::onCamera(const sensor_msgs::ImageConstPtr& image,
 
 void LandingEstimatorRos::onImu(const sensor_msgs::ImuConstPtr& msg) {
   ++received_["imu"];
+  input_diagnostics_->tick(InputDiagnostics::Input::kImu, msg->header.stamp);
   pipeline_->onImu(*msg);
 }
 
 void LandingEstimatorRos::onRange(const sensor_msgs::RangeConstPtr& msg) {
   ++received_["altimeter"];
+  input_diagnostics_->tick(InputDiagnostics::Input::kAltimeter, msg->header.stamp);
   pipeline_->onRange(*msg);
 }
 
 void LandingEstimatorRos::onMagneticField(const sensor_msgs::MagneticFieldConstPtr& msg) {
   ++received_["magnetometer"];
+  input_diagnostics_->tick(InputDiagnostics::Input::kMagnetometer, msg->header.stamp);
   pipeline_->onMagneticField(*msg);
 }
 
@@ -144,8 +164,13 @@ void LandingEstimatorRos::publishFrame(const sensor_msgs::Image& image, const Fr
   header.stamp = image.header.stamp;
   header.frame_id = pipeline_options_.runway_frame;
   pose_pub_.publish(toPoseMessage(result, header));
-  const double latency_ms =
-      std::chrono::duration<double, std::milli>(SteadyClock::now() - callback_entry).count();
+  FrameLatency latency;
+  latency.stamp_ms = (ros::Time::now() - image.header.stamp).toSec() * 1e3;
+  latency.callback_ms = std::chrono::duration<double, std::milli>(SteadyClock::now() - callback_entry).count();
+  const double wall_now = ros::WallTime::now().toSec();
+  stamp_latencies_.add(wall_now, latency.stamp_ms);
+  callback_latencies_.add(wall_now, latency.callback_ms);
+  last_latency_ = latency;
 
   Eigen::Vector3d body_rate = Eigen::Vector3d::Zero();
   Eigen::Matrix3d body_rate_covariance = Eigen::Matrix3d::Zero();
@@ -157,7 +182,8 @@ void LandingEstimatorRos::publishFrame(const sensor_msgs::Image& image, const Fr
   const LandingEstimator& estimator = pipeline_->estimator();
   detections_pub_.publish(toDetectionsMessage(estimator.lastDetections(), image.header));
   status_pub_.publish(toStatusMessage(result, header, estimator.config().filter.particle_count,
-                                      estimator.lastDetections().size(), latency_ms));
+                                      estimator.lastDetections().size(), latency));
+  guidance_pub_.publish(toGuidanceMessage(result, output_options_.guidance, header));
 }
 
 void LandingEstimatorRos::publishTransform(const std_msgs::Header& header, const FrameResult& result) {
@@ -252,14 +278,22 @@ void LandingEstimatorRos::checkCameraInfo() {
 
 void LandingEstimatorRos::produceDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status) {
   const EstimatorState state = pipeline_->estimator().state();
+  const DiagnosticsOptions& limits = output_options_.diagnostics;
+  const double position_sigma =
+      has_result_ ? std::sqrt(last_result_.pose.covariance.topLeftCorner<3, 3>().trace()) : 0.0;
   using diagnostic_msgs::DiagnosticStatus;
-  if (camera_info_missing_) {
-    status.summary(DiagnosticStatus::WARN, "images without camera_info");
-  } else if (state == EstimatorState::kTracking) {
-    status.summary(DiagnosticStatus::OK, toString(state));
-  } else {
-    status.summary(DiagnosticStatus::WARN, toString(state));
+  status.summary(DiagnosticStatus::OK, toString(state));
+  if (state != EstimatorState::kTracking) status.mergeSummary(DiagnosticStatus::WARN, toString(state));
+  if (camera_info_missing_) status.mergeSummary(DiagnosticStatus::WARN, "images without camera_info");
+  if (has_result_ && position_sigma > limits.position_sigma_error_m) {
+    status.mergeSummary(DiagnosticStatus::ERROR, "position sigma above position_sigma_error_m");
+  } else if (has_result_ && position_sigma > limits.position_sigma_warn_m) {
+    status.mergeSummary(DiagnosticStatus::WARN, "position sigma above position_sigma_warn_m");
   }
+  if (has_result_ && state == EstimatorState::kTracking && !last_result_.integrity.integrity_ok) {
+    status.mergeSummaryf(DiagnosticStatus::WARN, "integrity lost (%s)", toString(last_result_.integrity.verdict));
+  }
+  status.add("state", toString(state));
 
   const ros::WallTime now = ros::WallTime::now();
   const double elapsed = std::max((now - last_report_time_).toSec(), 1e-3);
@@ -270,18 +304,40 @@ void LandingEstimatorRos::produceDiagnostics(diagnostic_updater::DiagnosticStatu
   }
   received_at_last_report_ = received_;
   last_report_time_ = now;
+  addLatencyDiagnostics(status);
 
   const RejectionCounters& rejections = pipeline_->rejections();
   status.add("rejected messages", rejections.total);
   for (const auto& entry : rejections.by_reason) status.add("rejected " + entry.first, entry.second);
   for (const auto& entry : rejections.ignored_by_reason) status.add("ignored " + entry.first, entry.second);
   status.add("time-jump resets", pipeline_->timeJumpResets());
+  status.add("reconfigurations applied", reconfigurations_);
+  status.add("reconfigurations refused", rejected_reconfigurations_);
   if (has_result_) {
     status.add("matched beacons", last_result_.matched_beacons);
     status.add("visible beacons", last_result_.visible_beacons);
-    status.addf("position sigma (m)", "%.2f",
-                std::sqrt(last_result_.pose.covariance.topLeftCorner<3, 3>().trace()));
+    status.addf("position sigma (m)", "%.2f", position_sigma);
+    status.addf("position sigma warn/error (m)", "%.1f / %.1f", limits.position_sigma_warn_m,
+                limits.position_sigma_error_m);
+    const IntegrityResult& integrity = last_result_.integrity;
+    status.add("integrity", toString(integrity.verdict));
+    status.addf("horizontal protection level (m)", "%.2f", integrity.horizontal_protection_level_m);
+    status.addf("vertical protection level (m)", "%.2f", integrity.vertical_protection_level_m);
   }
+}
+
+void LandingEstimatorRos::addLatencyDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  const double now = ros::WallTime::now().toSec();
+  double stamp_median = 0.0, callback_median = 0.0;
+  size_t frames = 0;
+  if (!stamp_latencies_.median(now, &stamp_median, &frames) ||
+      !callback_latencies_.median(now, &callback_median, &frames)) {
+    status.add("frames published in the last second", 0);
+    return;
+  }
+  status.add("frames published in the last second", frames);
+  status.addf("latency image stamp to pose, median last second (ms)", "%.2f", stamp_median);
+  status.addf("latency callback to pose, median last second (ms)", "%.2f", callback_median);
 }
 
 }  // namespace beacon_landing

@@ -67,7 +67,7 @@ nav_msgs::Odometry toOdometryMessage(const FrameResult& result, const std_msgs::
 }
 
 EstimatorStatus toStatusMessage(const FrameResult& result, const std_msgs::Header& header, int particle_count,
-                                size_t detection_count, double latency_ms) {
+                                size_t detection_count, const FrameLatency& latency) {
   EstimatorStatus msg;
   msg.header = header;
   msg.state = static_cast<uint8_t>(result.state);
@@ -79,10 +79,47 @@ EstimatorStatus toStatusMessage(const FrameResult& result, const std_msgs::Heade
   msg.matched_beacons = static_cast<uint32_t>(result.matched_beacons);
   msg.mean_match_distance_px = static_cast<float>(result.mean_match_distance_px);
   msg.processing_time_ms = static_cast<float>(result.processing_time_ms);
-  msg.latency_ms = static_cast<float>(latency_ms);
+  msg.latency_ms = static_cast<float>(latency.callback_ms);
+  msg.stamp_latency_ms = static_cast<float>(latency.stamp_ms);
   msg.distance_to_landing_point_m = static_cast<float>(result.distance_to_landing_point_m);
   msg.position_sigma_m = static_cast<float>(std::sqrt(result.pose.covariance.topLeftCorner<3, 3>().trace()));
   msg.yaw_sigma_deg = static_cast<float>(radToDeg(std::sqrt(result.pose.covariance(5, 5))));
+
+  const IntegrityResult& integrity = result.integrity;
+  msg.integrity_ok = integrity.integrity_ok;
+  msg.integrity_verdict = static_cast<uint8_t>(integrity.verdict);
+  msg.integrity_verdict_name = toString(integrity.verdict);
+  msg.matched_fraction = static_cast<float>(integrity.matched_fraction);
+  msg.residual_chi_square = static_cast<float>(integrity.chi_square);
+  msg.residual_degrees_of_freedom = static_cast<uint32_t>(integrity.degrees_of_freedom);
+  msg.residual_chi_square_threshold = static_cast<float>(integrity.chi_square_threshold);
+  msg.rms_residual_px = static_cast<float>(integrity.rms_residual_px);
+  msg.horizontal_protection_level_m = static_cast<float>(integrity.horizontal_protection_level_m);
+  msg.vertical_protection_level_m = static_cast<float>(integrity.vertical_protection_level_m);
+  return msg;
+}
+
+ApproachGuidance toGuidanceMessage(const FrameResult& result, const GuidanceConfig& config,
+                                   const std_msgs::Header& header) {
+  const GuidanceResult g =
+      computeApproachGuidance(config, result.pose.position, result.pose.covariance.topLeftCorner<3, 3>());
+  ApproachGuidance msg;
+  msg.header = header;
+  msg.state = static_cast<uint8_t>(result.state);
+  msg.integrity_ok = result.integrity.integrity_ok;
+  msg.along_track_distance_m = g.along_track_distance_m;
+  msg.along_track_sigma_m = g.along_track_sigma_m;
+  msg.lateral_deviation_m = g.lateral_deviation_m;
+  msg.lateral_sigma_m = g.lateral_sigma_m;
+  msg.glide_path_height_m = g.glide_path_height_m;
+  msg.height_above_glide_path_m = g.height_above_glide_path_m;
+  msg.height_above_glide_path_sigma_m = g.height_above_glide_path_sigma_m;
+  msg.angular_valid = g.angular_valid;
+  msg.glide_slope_deviation_deg = g.glide_slope_deviation_deg;
+  msg.glide_slope_deviation_sigma_deg = g.glide_slope_deviation_sigma_deg;
+  msg.localizer_deviation_deg = g.localizer_deviation_deg;
+  msg.localizer_deviation_sigma_deg = g.localizer_deviation_sigma_deg;
+  msg.glide_slope_deg = config.glide_slope_deg;
   return msg;
 }
 

@@ -223,7 +223,7 @@ std::set<std::string> keysOfTheCore() {
                                 "initial_pose/x",       "initial_pose/y",      "initial_pose/z",
                                 "initial_pose/yaw_deg", "initial_sigma/xy",    "initial_sigma/z",
                                 "initial_sigma/yaw_deg", "random_seed"};
-  const std::regex key_in_comment(R"(//\s*((detector|filter)/\w+))");
+  const std::regex key_in_comment(R"(//\s*((detector|filter|integrity)/\w+))");
   for (auto it = std::sregex_iterator(source.begin(), source.end(), key_in_comment); it != std::sregex_iterator();
        ++it) {
     keys.insert((*it)[1]);

@@ -70,6 +70,16 @@ struct FilterConfig {
   double imu_max_extrapolation_s = 0.1;  // filter/imu_max_extrapolation_s: image ahead of the newest IMU sample
 };
 
+/*! The per-frame consistency check and protection levels (integrity_monitor.hpp). */
+struct IntegrityConfig {
+  double confidence = 0.999;          // integrity/confidence: probability that the error lies within the protection levels
+  double false_alarm_probability = 0.001;  // integrity/false_alarm_probability: of the residual chi-square test
+  double residual_sigma_px = 0.5;     // integrity/residual_sigma_px: expected reprojection residual per axis, fault-free
+  double min_matched_fraction = 0.6;  // integrity/min_matched_fraction: of visible beacons matched, for integrity
+  int min_matched = 4;                // integrity/min_matched: beacons matched (at least 4: a 6-DoF fit needs redundancy)
+  double covariance_inflation = 1.0;  // integrity/covariance_inflation: scale on the pose covariance's sigmas
+};
+
 /*! The INS prior: where the approach starts, in the runway frame. */
 struct PriorConfig {
   double x = -1000.0, y = 0.0, z = 52.0, yaw_rad = 0.0;  // initial_pose/{x,y,z,yaw_deg}
@@ -82,6 +92,7 @@ struct EstimatorConfig {
   DetectorConfig detector;
   FilterConfig filter;
   PriorConfig prior;
+  IntegrityConfig integrity;
   unsigned random_seed = 1;            // random_seed: 0 seeds from the clock
 
   /*! False with the name of the first parameter that is out of range. */

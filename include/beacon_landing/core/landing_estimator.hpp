@@ -12,6 +12,7 @@
 #include "beacon_landing/core/beacon_detector.hpp"
 #include "beacon_landing/core/camera_model.hpp"
 #include "beacon_landing/core/estimator_config.hpp"
+#include "beacon_landing/core/integrity_monitor.hpp"
 #include "beacon_landing/core/sensor_samples.hpp"
 
 namespace beacon_landing {
@@ -40,6 +41,7 @@ struct FrameResult {
   double processing_time_ms = 0.0;
   double distance_to_landing_point_m = 0.0;
   bool reseeded = false;                      // the cloud was re-seeded on this frame
+  IntegrityResult integrity;                  // consistency of this frame's lights with the estimate
 };
 
 /*! Why an input was not used; the ROS layer counts and reports these. */
@@ -79,6 +81,11 @@ class LandingEstimator {
   void reseed(const Eigen::Vector3d& position, double yaw_rad, const Eigen::Vector4d& sigma);
   /*! Back to the configured prior; forgets all buffered sensor data (time jumps). */
   void reset();
+  /*! Takes the detector, filter and integrity tunables of \p config (the runway, the prior and
+   *  the seed stay) for the next frame, keeping the particles. Validated like a start-up
+   *  configuration (EstimatorConfig::validate and the camera's size); on failure nothing changes
+   *  and \p error names the parameter. The particle count cannot change. */
+  bool reconfigure(const EstimatorConfig& config, std::string* error);
 
   EstimatorState state() const;
   const std::vector<Detection>& lastDetections() const;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "beacon_landing/eval/integrity_stats.hpp"
 #include "beacon_landing/eval/trajectory.hpp"
 
 namespace beacon_landing {
@@ -99,6 +100,7 @@ struct AccuracyReport {
   AngleErrorStats roll, pitch, yaw;
   ConvergenceStats convergence;
   ThreeSigmaStats three_sigma;  // all tracked frames
+  IntegrityStats integrity;     // missed and false alarms of the integrity monitor
 };
 
 /*! Scores \p estimates against \p truth (which may be empty: the report then covers only what

@@ -8,7 +8,9 @@
  *  position_bound_m (Cramer-Rao bound, empty until computed), then the truth interpolated at the
  *  stamp: true_x true_y true_z true_roll_deg true_pitch_deg true_yaw_deg true_distance_m, and the
  *  errors (estimate - truth): err_x err_y err_z err_3d err_roll_deg err_pitch_deg err_yaw_deg.
- *  Truth and error cells are empty for a frame outside the truth's time span.
+ *  Truth and error cells are empty for a frame outside the truth's time span. Last, the integrity
+ *  monitor's output: integrity_ok (0/1), integrity_verdict, hpl_m vpl_m (protection levels),
+ *  chi_square chi_square_threshold (residual test), matched_fraction.
  */
 
 #include <ostream>

@@ -20,7 +20,7 @@ bool loadEstimatorConfig(const ParameterReader& reader, EstimatorConfig* config,
  *  time_jump_s. The two frames must differ. */
 bool loadPipelineOptions(const ParameterReader& reader, PipelineOptions* options, std::string* error);
 
-/*! odom_frame, publish_tf, transform_tolerance_s, particles_rate_hz, camera_info_warn_s;
+/*! odom_frame, publish_tf, transform_tolerance_s, particles_rate_hz, camera_info_warn_s, guidance/..., diagnostics/...;
  *  odom_frame must differ from the pipeline's frames. */
 bool loadOutputOptions(const ParameterReader& reader, const PipelineOptions& pipeline, OutputOptions* options,
                        std::string* error);

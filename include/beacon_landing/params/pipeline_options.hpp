@@ -7,6 +7,8 @@
 #include <Eigen/Geometry>
 #include <string>
 
+#include "beacon_landing/core/approach_guidance.hpp"
+
 namespace beacon_landing {
 
 /*! What EstimatorPipeline needs to turn messages into core samples. */
@@ -23,6 +25,27 @@ struct PipelineOptions {
   double time_jump_s = 1.0;
 };
 
+/*! Expected rate of one input: below min or above max is a WARN in diagnostics. */
+struct RateRange {
+  double min_hz = 0.0;
+  double max_hz = 0.0;
+};
+
+/*! The nodelet's diagnostic_updater tasks (keys diagnostics/...). */
+struct DiagnosticsOptions {
+  std::string hardware_id = "none";
+  RateRange camera{15.0, 60.0};
+  RateRange imu{50.0, 1000.0};
+  RateRange altimeter{5.0, 100.0};
+  RateRange magnetometer{5.0, 200.0};
+  /*! now - header.stamp of each input outside [min, max]: WARN (a clock or a queue problem). */
+  double min_stamp_delay_s = -0.05;
+  double max_stamp_delay_s = 0.25;
+  /*! Position sigma (sqrt of the trace) above these: WARN, ERROR. */
+  double position_sigma_warn_m = 5.0;
+  double position_sigma_error_m = 25.0;
+};
+
 /*! What the nodelet publishes and how. */
 struct OutputOptions {
   /*! Empty: tf runway -> base_frame. Set: tf runway -> odom_frame, as amcl publishes map -> odom. */
@@ -34,6 +57,9 @@ struct OutputOptions {
   double particles_rate_hz = 5.0;
   /*! Images without camera_info for this long give a warning naming both topics. */
   double camera_info_warn_s = 3.0;
+  /*! The glide path and localizer of ~guidance. */
+  GuidanceConfig guidance;
+  DiagnosticsOptions diagnostics;
 };
 
 }  // namespace beacon_landing

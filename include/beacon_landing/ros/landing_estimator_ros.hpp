@@ -24,6 +24,10 @@
 #include <string>
 
 #include "beacon_landing/ros/estimator_pipeline.hpp"
+#include "beacon_landing/ros/estimator_reconfigure.hpp"
+#include "beacon_landing/ros/input_diagnostics.hpp"
+#include "beacon_landing/ros/latency_window.hpp"
+#include "beacon_landing/ros/output_messages.hpp"
 
 namespace beacon_landing {
 
@@ -61,6 +65,7 @@ class LandingEstimatorRos {
   void onTimer();
   void checkCameraInfo();
   void produceDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
+  void addLatencyDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   ros::NodeHandle nh_;
   ros::NodeHandle private_nh_;
@@ -83,9 +88,15 @@ class LandingEstimatorRos {
       camera_sync_;
   ros::Subscriber imu_sub_, range_sub_, magnetometer_sub_, initial_pose_sub_;
 
-  ros::Publisher pose_pub_, odom_pub_, particles_pub_, detections_pub_, status_pub_, markers_pub_;
+  ros::Publisher pose_pub_, odom_pub_, particles_pub_, detections_pub_, status_pub_, markers_pub_, guidance_pub_;
   image_transport::Publisher debug_image_pub_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  std::unique_ptr<InputDiagnostics> input_diagnostics_;
+  std::unique_ptr<EstimatorReconfigure> reconfigure_;
+  unsigned long reconfigurations_ = 0, rejected_reconfigurations_ = 0;
+  /*! Per published frame over the last second: image stamp to ~pose, callback entry to ~pose. */
+  LatencyWindow stamp_latencies_{1.0, 1000}, callback_latencies_{1.0, 1000};
+  FrameLatency last_latency_;
   ros::WallTimer timer_;
 
   /*! Messages received per input since start, and at the last diagnostics update (for rates). */

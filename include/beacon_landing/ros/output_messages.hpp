@@ -4,6 +4,7 @@
  *  usable by the nodelet and by offline tools alike.
  */
 
+#include <beacon_landing/ApproachGuidance.h>
 #include <beacon_landing/BeaconDetections.h>
 #include <beacon_landing/EstimatorStatus.h>
 #include <geometry_msgs/PoseArray.h>
@@ -16,6 +17,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "beacon_landing/core/approach_guidance.hpp"
 #include "beacon_landing/core/landing_estimator.hpp"
 
 namespace beacon_landing {
@@ -33,9 +35,19 @@ nav_msgs::Odometry toOdometryMessage(const FrameResult& result, const std_msgs::
                                      const std::string& child_frame, const Eigen::Vector3d& body_rate,
                                      const Eigen::Matrix3d& body_rate_covariance);
 
-/*! Every field of EstimatorStatus; \p latency_ms is measured by the caller. */
+/*! Latencies of one frame, measured by the node at ~pose publication. */
+struct FrameLatency {
+  double callback_ms = 0.0;  // image callback entry to publication
+  double stamp_ms = 0.0;     // image header.stamp to publication (ros::Time::now() - stamp)
+};
+
+/*! Every field of EstimatorStatus. */
 EstimatorStatus toStatusMessage(const FrameResult& result, const std_msgs::Header& header, int particle_count,
-                                size_t detection_count, double latency_ms);
+                                size_t detection_count, const FrameLatency& latency);
+
+/*! The guidance of \p result's position under \p config; \p header as for ~pose. */
+ApproachGuidance toGuidanceMessage(const FrameResult& result, const GuidanceConfig& config,
+                                   const std_msgs::Header& header);
 
 BeaconDetections toDetectionsMessage(const std::vector<Detection>& detections,
                                      const std_msgs::Header& header);
