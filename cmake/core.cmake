@@ -11,9 +11,11 @@ add_library(beacon_landing_core
   src/core/pose_refiner.cpp
   src/core/pose_hypotheses.cpp
   src/core/imu_buffer.cpp
-  src/core/landing_estimator.cpp
   src/core/saturation_analyzer.cpp
-  src/core/exposure_controller.cpp)
+  src/core/exposure_controller.cpp
+  src/core/approach_guidance.cpp
+  src/core/integrity_monitor.cpp
+  src/core/landing_estimator.cpp)
 target_compile_options(beacon_landing_core PRIVATE ${BEACON_LANDING_WARNINGS})
 # Nothing reads errno after a math call: without it sqrt vectorises and sin/cos pairs fuse.
 target_compile_options(beacon_landing_core PRIVATE -fno-math-errno)
