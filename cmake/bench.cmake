@@ -17,7 +17,8 @@ else()
     bench/sim_frames.cpp
     bench/straightforward.cpp
     bench/apriltag_peer.cpp
-    bench/alloc_counter.cpp)
+    bench/alloc_counter.cpp
+    bench/exposure_benchmark.cpp)
   target_compile_options(beacon_landing_benchmarks PRIVATE ${BEACON_LANDING_WARNINGS} -O2)
   target_compile_definitions(beacon_landing_benchmarks PRIVATE BEACON_LANDING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(beacon_landing_benchmarks SYSTEM PRIVATE ${BEACON_LANDING_APRILTAG_INCLUDE_DIR})

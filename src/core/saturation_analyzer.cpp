@@ -65,21 +65,22 @@ void SaturationAnalyzer::analyzeTyped(const GreyImageView& image, const std::vec
     stack_.push_back(seed);
     visited_[static_cast<size_t>(seed)] = 1;
     touched_.push_back(seed);
+    auto visit = [&](int x, int y) {
+      const int index = y * w + x;
+      if (visited_[static_cast<size_t>(index)] || !saturatedAt(x, y)) return;
+      visited_[static_cast<size_t>(index)] = 1;
+      touched_.push_back(index);
+      stack_.push_back(index);
+    };
     while (!stack_.empty() && area < max_component_px_) {
       const int index = stack_.back();
       stack_.pop_back();
       ++area;
-      const int x = index % w, y = index / w;
-      const int nx[4] = {x - 1, x + 1, x, x};
-      const int ny[4] = {y, y, y - 1, y + 1};
-      for (int k = 0; k < 4; ++k) {
-        if (nx[k] < 0 || ny[k] < 0 || nx[k] >= w || ny[k] >= h) continue;
-        const int neighbour = ny[k] * w + nx[k];
-        if (visited_[static_cast<size_t>(neighbour)] || !saturatedAt(nx[k], ny[k])) continue;
-        visited_[static_cast<size_t>(neighbour)] = 1;
-        touched_.push_back(neighbour);
-        stack_.push_back(neighbour);
-      }
+      const int y = index / w, x = index - y * w;
+      if (x > 0) visit(x - 1, y);
+      if (x + 1 < w) visit(x + 1, y);
+      if (y > 0) visit(x, y - 1);
+      if (y + 1 < h) visit(x, y + 1);
     }
     ++observation->saturated_lights;
     observation->saturated_pixels += area;
