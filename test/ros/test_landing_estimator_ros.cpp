@@ -1,7 +1,7 @@
 // rostest: the estimator (nodelet or node, as the .test starts it) fed by synthetic_input_publisher.
 // It publishes ~pose once per camera frame stamped with the frame's time, tf runway -> base_link
 // (or runway -> ~odom_frame when given), a filled ~status, latched ~runway_markers, ~debug_image
-// on demand and diagnostics.
+// on demand, diagnostics and ~exposure_command (beside ~pose).
 // Topic names come from private parameters so the same test runs in any namespace.
 #include <beacon_landing/EstimatorStatus.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
@@ -9,11 +9,14 @@
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
+#include <std_msgs/Float64.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <cmath>
 #include <set>
+#include <vector>
 
 namespace {
 
@@ -117,6 +120,19 @@ TEST(LandingEstimatorRos, PublishesTfStatusMarkersAndDiagnostics) {
   EXPECT_GT(status.position_sigma_m, 0.0f);
   EXPECT_EQ(markers.markers[0].points.size(), 8u) << "the beacons of config/landing_estimator.yaml";
   EXPECT_EQ(markers.markers[0].header.frame_id, "runway");
+}
+
+TEST(LandingEstimatorRos, PublishesAnExposureCommand) {
+  ros::NodeHandle nh;
+  const std::string pose_topic = param("pose_topic");
+  const std::string exposure_topic = pose_topic.substr(0, pose_topic.rfind('/') + 1) + "exposure_command";
+  std::vector<double> commands;
+  const ros::Subscriber sub = nh.subscribe<std_msgs::Float64>(
+      exposure_topic, 100, [&](const std_msgs::Float64ConstPtr& msg) { commands.push_back(msg->data); });
+  ASSERT_TRUE(waitFor([&] { return commands.size() >= 5; }, 20.0)) << "nothing on " << exposure_topic;
+  for (double command : commands) {
+    EXPECT_TRUE(std::isfinite(command) && command > 0.0) << command;
+  }
 }
 
 TEST(LandingEstimatorRos, DrawsTheDebugImageWhenSomeoneLooks) {
