@@ -33,6 +33,7 @@ else
   for fault in $faults; do scenarios+=" faults_$fault"; done
 fi
 [[ -n $out ]] || out=$(mktemp -d /tmp/beacon_landing_faults.XXXXXX)
+mkdir -p "$out"
 "$script_dir/evaluate_accuracy.sh" --seeds "$seeds" --scenarios "$scenarios" --out "$out" --jobs "$jobs" \
   --keep-csv --check none > "$out/accuracy_table.txt" || { cat "$out/accuracy_table.txt"; exit 1; }
 grep -E "^  faults_.*: (simulation|evaluation)_failed" "$out/accuracy_table.txt" || true

@@ -110,7 +110,8 @@ def main():
     for name in names:
         end = fault_end(os.path.join(scenario_dir, name + ".yaml"))
         counts = {"seeds": 0, "bars": 0, "reacquired": 0, "consistent": 0, "pass": 0}
-        for report_path in sorted(glob.glob(os.path.join(out, name, "seed*.report"))):
+        reports = glob.glob(os.path.join(out, name, "seed*.report"))
+        for report_path in sorted(reports, key=lambda p: int(re.search(r"seed(\d+)\.report$", p).group(1))):
             seed = re.search(r"seed(\d+)\.report$", report_path).group(1)
             csv_path = report_path[: -len(".report")] + ".csv"
             counts["seeds"] += 1

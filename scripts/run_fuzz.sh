@@ -27,6 +27,9 @@ done
 out=${BEACON_LANDING_FUZZ_DIR:-$repo/.fuzz}
 ws=${BEACON_LANDING_FUZZ_WS:-${TMPDIR:-/tmp}/beacon_landing_ws_fuzz}
 cxx=clang++-14
+# ccache, when installed, makes a second build (CI on the same machine) mostly cache hits.
+compile=$cxx
+command -v ccache >/dev/null && compile="ccache $cxx"
 harnesses=(fuzz_detector fuzz_adapters fuzz_pipeline)
 
 command -v "$cxx" >/dev/null && [ -e /usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a ] || {
@@ -70,7 +73,7 @@ done
 if ((${#to_build[@]})); then
   echo "run_fuzz: compiling ${#to_build[@]} sources with $cxx (ASan+UBSan, -fsanitize=fuzzer-no-link)"
   printf '%s\n' "${to_build[@]}" | xargs -P 2 -I{} sh -c \
-    'out=$0; src=$1; repo=$2; shift 2; o="$out/obj/$(echo "$src" | tr / _).o"; '"$cxx"' "$@" -c "$repo/$src" -o "$o" || { rm -f "$o"; exit 255; }' \
+    'out=$0; src=$1; repo=$2; shift 2; o="$out/obj/$(echo "$src" | tr / _).o"; '"$compile"' "$@" -c "$repo/$src" -o "$o" || { rm -f "$o"; exit 255; }' \
     "$out" {} "$repo" "${flags[@]}" -fsanitize=fuzzer-no-link 2>&1 | grep -v "^$" | tail -n 40
   for o in "${objects[@]}"; do [ -e "$o" ] || { echo "run_fuzz: build failed"; exit 1; }; done
 fi

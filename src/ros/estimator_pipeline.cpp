@@ -179,18 +179,22 @@ class EstimatorPipeline::Impl {
     return false;
   }
 
-  /*! Counts the core's verdict; an accepted input advances the newest stamp. */
+  /*! Counts the core's verdict; an accepted input advances the newest stamps. */
   bool recordCore(const std::string& input, InputVerdict verdict, double stamp) {
     if (verdict != InputVerdict::kAccepted) {
       reject(input, verdict == InputVerdict::kStale ? "out-of-order or duplicate stamp" : toString(verdict));
       return false;
     }
     newest_stamp_ = std::max(newest_stamp_, stamp);
+    double& own = newest_by_input_[input];
+    own = std::max(own, stamp);
     return true;
   }
 
-  /*! Rejects unset stamps; a stamp far behind everything seen so far (a looping bag, a restarted
-   *  simulator) resets the estimator instead of being dropped as stale. Messages of the old time
+  /*! Rejects unset stamps; a stamp far behind the input's own newest one (a looping bag, a
+   *  restarted simulator) resets the estimator instead of being dropped as stale. Compared per
+   *  input, so that one subscription whose queue lags behind the others under load is no jump
+   *  (the image's lead over the others has its own check). Messages of the old time
    *  line still queued in other subscriptions arrive just after the jump; they are ignored, not
    *  taken as a jump forward and then back again (one jump, one reset). */
   bool admitStamp(const std::string& input, const ros::Time& stamp_time) {
@@ -204,14 +208,16 @@ class EstimatorPipeline::Impl {
       return false;
     }
     if (time_line_start_ <= 0.0) time_line_start_ = stamp;
-    const double back = newest_stamp_ - stamp;
-    if (newest_stamp_ > 0.0 && back > options_.time_jump_s) {
+    const auto own = newest_by_input_.find(input);
+    const double back = own == newest_by_input_.end() ? 0.0 : own->second - stamp;
+    if (back > options_.time_jump_s) {
       estimator_.reset();
       ++time_jump_resets_;
       jumped_from_ = newest_stamp_;
       jumped_to_ = stamp;
       time_line_start_ = stamp;
       newest_stamp_ = stamp;
+      newest_by_input_.clear();
       newest_imu_stamp_ = 0.0;
       camera_tf_missing_since_ = 0.0;
       has_body_rate_ = false;
@@ -336,7 +342,8 @@ class EstimatorPipeline::Impl {
   unsigned long time_jump_resets_ = 0;
 
   // Stamps in seconds; zero means "none yet" (zero stamps are rejected on entry).
-  double newest_stamp_ = 0.0;
+  double newest_stamp_ = 0.0;  // of any input
+  std::map<std::string, double> newest_by_input_;
   double jumped_from_ = 0.0;  // the newest stamp before the last jump back, while stragglers may come
   double jumped_to_ = 0.0;
   double newest_imu_stamp_ = 0.0;

@@ -69,6 +69,23 @@ TEST_F(PipelineTest, TimeJumpBackResetsOnceAndContinues) {
   EXPECT_EQ(pipeline_->timeJumpResets(), 2u);
 }
 
+TEST_F(PipelineTest, AnInputLaggingBehindTheOthersIsNoTimeJump) {
+  makePipeline();
+  feed(0.0, 3.0);
+  // A magnetometer whose subscription queue lags 2 s behind the IMU and camera (a loaded CPU).
+  sensor_msgs::MagneticField field;
+  field.header.frame_id = "base_link";
+  field.magnetic_field.x = 2e-5;
+  field.magnetic_field.z = -4e-5;
+  for (const double t : {1.0, 1.05, 1.1}) {
+    field.header.stamp = ros::Time(kStampOffset + t);
+    pipeline_->onMagneticField(field);
+  }
+  EXPECT_EQ(pipeline_->timeJumpResets(), 0u);
+  EXPECT_EQ(pipeline_->rejections().total, 0u) << (messages_.empty() ? "" : messages_.front());
+  EXPECT_EQ(feed(3.0, 4.0), 10);
+}
+
 TEST_F(PipelineTest, OutOfOrderDuplicateAndFutureStampsAreRejected) {
   makePipeline();
   feed(0.0, 1.0);
