@@ -51,8 +51,11 @@ void BeaconDetector::reserve(int width, int height) {
   block_sum_sq_.resize(blocks);
   const size_t pixels = static_cast<size_t>(width) * height;
   if (region_visited_.size() < pixels) region_visited_.assign(pixels, 0);
-  region_stack_.reserve(static_cast<size_t>(config_.max_blob_area_px) * 4 + 16);
-  visited_list_.reserve(static_cast<size_t>(config_.max_blob_area_px) * config_.max_detections * 4 + 64);
+  // Never more than the frame holds: the product of the largest blob and detection counts that
+  // validate() accepts would be 64 GB (found by test/fuzz/fuzz_detector).
+  const size_t blob = static_cast<size_t>(config_.max_blob_area_px);
+  region_stack_.reserve(std::min(blob, pixels) * 4 + 16);
+  visited_list_.reserve(std::min(blob * config_.max_detections * 4, pixels) + 64);
 }
 
 void BeaconDetector::detect(const GreyImageView& image, std::vector<Detection>* detections) {
