@@ -9,4 +9,12 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_landing_estimator.cpp)
   target_compile_options(test_core PRIVATE ${BEACON_LANDING_WARNINGS})
   target_link_libraries(test_core beacon_landing_core gtest_main ${OpenCV_LIBS})
+  # Issue 5: zero heap allocations per frame in steady tracking, counted by the benchmark's
+  # replacement operator new.
+  catkin_add_gtest(test_steady_state_allocations
+    test/core/test_steady_state_allocations.cpp
+    bench/alloc_counter.cpp)
+  target_include_directories(test_steady_state_allocations PRIVATE bench)
+  target_compile_options(test_steady_state_allocations PRIVATE ${BEACON_LANDING_WARNINGS})
+  target_link_libraries(test_steady_state_allocations beacon_landing_core gtest_main ${OpenCV_LIBS})
 endif()
