@@ -10,6 +10,7 @@ add_library(beacon_landing_core
   src/core/sensor_likelihoods.cpp
   src/core/pose_refiner.cpp
   src/core/pose_hypotheses.cpp
+  src/core/position_smoother.cpp
   src/core/imu_buffer.cpp
   src/core/landing_estimator.cpp)
 target_compile_options(beacon_landing_core PRIVATE ${BEACON_LANDING_WARNINGS})

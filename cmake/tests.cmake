@@ -6,7 +6,8 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_beacon_detector.cpp
     test/core/test_nearest_light_field.cpp
     test/core/test_particle_set.cpp
-    test/core/test_landing_estimator.cpp)
+    test/core/test_landing_estimator.cpp
+    test/core/test_position_smoother.cpp)
   target_compile_options(test_core PRIVATE ${BEACON_LANDING_WARNINGS})
   target_link_libraries(test_core beacon_landing_core gtest_main ${OpenCV_LIBS})
 endif()

@@ -109,7 +109,14 @@ filter:
   attitude_sigma_deg: 0.5   # default 0.5 deg. IMU roll/pitch error the refinement may correct.
   attitude_bias_gain: 0.05  # default 0.05 per frame, low-pass gain of the attitude correction.
   centroid_sigma_px: 0.3    # default 0.3 px. Detector centroid noise assumed by the refinement.
-  refine_prior_inflation: 4.0    # default 4. Scale of the particle covariance used as its prior.
+  refine_prior_inflation: 25.0   # default 25. Scale of the particle covariance used as its prior:
+                            # far out the cloud, held to the IMU's biased pitch, is confidently
+                            # wrong along the runway; a weak prior lets the beacons correct it.
+  smooth_position: true     # default true. Publish a Kalman filter over the refined positions,
+                            # moved frame to frame by the cloud's velocity: far out it averages the
+                            # single-frame noise of the along-runway position.
+  smoother_diffusion_m2ps: 0.5   # default 0.5 m^2/s. Its random walk beyond the velocity's own
+                            # uncertainty (gusts); larger follows faster, averages less.
 
 # --- Inputs and time ---------------------------------------------------------------------------
 camera_tf_wait_s: 2.0       # default 2 s (message time). How long to wait for tf base_frame ->

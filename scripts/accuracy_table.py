@@ -27,13 +27,14 @@ ISSUE4 = {
     "convergence_s": 5.0,
     "three_sigma": 0.95,
 }
-# Loose regression bars for the CI's reduced run (ci_short, 3 seeds): several times what the
-# estimator reaches today, so only a real regression trips them.
+# Loose regression bars for the CI's reduced run (ci_short, 3 seeds; no frames at 500 m): about
+# 5x what the estimator reaches today (0.08 / 0.07 m, 0.03 / 0.02 deg, 2.4 s from the beacons
+# becoming detectable, 100% per band within 3 sigma), so only a real regression trips them.
 LOOSE = {
-    "position": {"500": 10.0, "100": 3.0, "10": 1.0},
-    "yaw": {"500": 5.0, "100": 3.0, "10": 2.0},
-    "convergence_s": 15.0,
-    "three_sigma": 0.50,
+    "position": {"500": 5.0, "100": 0.5, "10": 0.3},
+    "yaw": {"500": 2.5, "100": 0.5, "10": 0.3},
+    "convergence_s": 10.0,
+    "three_sigma": 0.80,
 }
 
 

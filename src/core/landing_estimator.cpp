@@ -12,6 +12,7 @@
 #include "beacon_landing/core/particle_set.hpp"
 #include "beacon_landing/core/pose_hypotheses.hpp"
 #include "beacon_landing/core/pose_refiner.hpp"
+#include "beacon_landing/core/position_smoother.hpp"
 #include "beacon_landing/core/sensor_likelihoods.hpp"
 
 namespace beacon_landing {
@@ -60,7 +61,8 @@ class LandingEstimator::Impl {
         detector_(config.detector),
         motion_(config.filter),
         altimeter_(config.filter),
-        heading_(config.filter, config.runway.azimuth_rad, config.magnetic_declination_rad) {
+        heading_(config.filter, config.runway.azimuth_rad, config.magnetic_declination_rad),
+        smoother_(smootherOptions(config.filter)) {
     beacons_.setBeacons(config.runway.beacons);
     particles_.resize(config.filter.particle_count);
     detections_.reserve(static_cast<size_t>(config.detector.max_detections));
@@ -81,6 +83,7 @@ class LandingEstimator::Impl {
     has_previous_yaw_ = false;
     roll_correction_ = pitch_correction_ = 0.0;
     refinement_ = RefinementResult();
+    smoother_.reset();
     const PriorConfig& p = config_.prior;
     seed(Eigen::Vector3d(p.x, p.y, p.z), p.yaw_rad,
          Eigen::Vector4d(p.sigma_xy, p.sigma_xy, p.sigma_z, p.sigma_yaw_rad), false);
@@ -209,6 +212,7 @@ class LandingEstimator::Impl {
     const BeaconMatch match = beacons_.match(light_field_, moments_.position, moments_.yaw, config_.filter.match_radius_px);
     updateLifecycle(image.stamp, match, imu_timed_out);
     refine(image.stamp, imu_ypr, attitude.roll_pitch_variance, match);
+    smooth(image.stamp);
 
     if (ess < config_.filter.resample_ess_ratio * particles_.size()) {
       particles_.resampleSystematic(&rng_);
@@ -310,6 +314,23 @@ class LandingEstimator::Impl {
                                    -max_correction, max_correction);
   }
 
+  static PositionSmootherOptions smootherOptions(const FilterConfig& f) {
+    PositionSmootherOptions options;
+    options.diffusion_m2ps = f.smoother_diffusion_m2ps;
+    return options;
+  }
+
+  /*! Fuses the refined position into the smoothed one; without a refinement there is nothing to
+   *  smooth and the next one starts afresh. */
+  void smooth(double stamp) {
+    if (!config_.filter.smooth_position || !refinement_.converged) {
+      smoother_.reset();
+      return;
+    }
+    smoother_.update(stamp, moments_.velocity, moments_.velocity_covariance, refinement_.pose.head<3>(),
+                     refinement_.covariance.topLeftCorner<3, 3>());
+  }
+
   bool isUsable(const BeaconMatch& m) const {
     const FilterConfig& f = config_.filter;
     return m.matched >= f.min_matched_beacons && m.matched >= f.min_matched_ratio * m.visible;
@@ -376,6 +397,10 @@ class LandingEstimator::Impl {
       const int ros_index[6] = {0, 1, 2, 5, 4, 3};
       for (int i = 0; i < 6; ++i)
         for (int j = 0; j < 6; ++j) cov(ros_index[i], ros_index[j]) = refinement_.covariance(i, j);
+      // The smoothed position replaces the fix, but the covariance stays the fix's: the fixes'
+      // errors are correlated over seconds (the IMU's attitude error, gusts), so the smoother's
+      // own covariance, which takes them as independent, would be several times too small.
+      if (config_.filter.smooth_position) r->pose.position = smoother_.position();
     } else {
       r->pose.position = moments_.position;
       r->pose.orientation =
@@ -433,6 +458,7 @@ class LandingEstimator::Impl {
   std::vector<PoseHypothesis> hypothesis_list_;
   PoseRefiner refiner_;
   RefinementResult refinement_;
+  PositionSmoother smoother_;
   double roll_correction_ = 0.0, pitch_correction_ = 0.0;
   RangeSample range_;
   MagneticSample magnetic_;
