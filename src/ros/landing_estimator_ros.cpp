@@ -129,6 +129,11 @@ void LandingEstimatorRos::onCamera(const sensor_msgs::ImageConstPtr& image,
 
 void LandingEstimatorRos::publishExposure(const sensor_msgs::Image& image, const FrameResult& result) {
   if (!exposure_controller_) return;
+  // A looping bag resets the estimator to its prior; the exposure starts over with it.
+  if (pipeline_->timeJumpResets() != exposure_time_jump_resets_) {
+    exposure_time_jump_resets_ = pipeline_->timeJumpResets();
+    exposure_controller_->reset();
+  }
   const LandingEstimator& estimator = pipeline_->estimator();
   GreyImageView view;
   // The pipeline accepted this image, so the view cannot fail here; an invalid one holds the command.

@@ -102,8 +102,9 @@ class DetectabilityRecorder : public SimulationSink {
   std::array<BandStats, kBands> bands_;
 };
 
-/*! Good-frame fraction per band of one run; \p fixed_exposure <= 0 runs the controller. */
-std::array<BandStats, kBands> runApproach(double fixed_exposure, const std::string& label) {
+/*! Good-frame fraction per band of one run; \p fixed_exposure <= 0 runs the controller. The run
+ *  ends at touchdown, or after \p duration_s when positive. */
+std::array<BandStats, kBands> runApproach(double fixed_exposure, const std::string& label, double duration_s = 0.0) {
   Scenario scenario;
   std::string error;
   EXPECT_TRUE(loadScenario(std::string(BEACON_LANDING_SOURCE_DIR) + "/config/scenarios/long_range_exposure.yaml",
@@ -126,12 +127,13 @@ std::array<BandStats, kBands> runApproach(double fixed_exposure, const std::stri
   DetectabilityRecorder recorder(*run);
   ClosedLoopExposure loop(run.get(), estimator_config, exposure_config, &recorder);
   recorder.setLoop(&loop);
-  run->run(&loop, run->trajectory().touchdownTime() + 0.5);
+  run->run(&loop, duration_s > 0.0 ? duration_s : run->trajectory().touchdownTime() + 0.5);
   EXPECT_TRUE(loop.ok()) << loop.error();
 
   std::printf("%s:", label.c_str());
   for (int b = 0; b < kBands; ++b) {
     const BandStats& s = recorder.bands()[static_cast<size_t>(b)];
+    if (s.frames == 0) continue;
     std::printf("\n  %4.0f-%4.0f m: %5.1f %% good of %3d frames, mean exposure %6.3g, centroid error %.2f px, "
                 "largest saturated blob %3.0f px",
                 kBandEdgesM[static_cast<size_t>(b)], kBandEdgesM[static_cast<size_t>(b) + 1], 100.0 * s.fraction(),
@@ -145,7 +147,8 @@ std::array<BandStats, kBands> runApproach(double fixed_exposure, const std::stri
 
 TEST(ExposureClosedLoop, BeaconsStayDetectableFrom1500MetresToTouchdown) {
   const std::array<BandStats, kBands> controlled = runApproach(0.0, "closed loop");
-  const std::array<BandStats, kBands> fixed_low = runApproach(1.0, "fixed exposure 1");
+  // Only the far band matters for exposure 1: its first 500 m (20 s at 25 m/s).
+  const std::array<BandStats, kBands> fixed_low = runApproach(1.0, "fixed exposure 1", 20.0);
   const std::array<BandStats, kBands> fixed_high = runApproach(25.0, "fixed exposure 25");
   for (int b = 0; b < kBands; ++b) {
     ASSERT_GT(controlled[static_cast<size_t>(b)].frames, 0) << "band " << b << " has no frames";

@@ -110,6 +110,7 @@ class LandingEstimatorRos {
   std::unique_ptr<ExposureController> exposure_controller_;  // null: exposure/enabled false
   SaturationAnalyzer saturation_analyzer_;
   cv::Mat exposure_image_buffer_;
+  unsigned long exposure_time_jump_resets_ = 0;
   ros::Publisher exposure_pub_;
 };
 
