@@ -155,6 +155,8 @@ exposure:
   target_blob_fraction: 0.6      # default 0.6. The law aims at this fraction of the blob limit.
   blob_area_per_log_exposure_px: 3.0   # default 3 px: saturated area gained per e-fold of
                                  # exposure (2 pi sigma^2 of the PSF; blooming adds to it).
+  blob_deadband_px: 1.0          # default 1 px. No step while the largest blob is this close to
+                                 # the target: areas come in whole pixels, the command would dither.
   unsaturated_target_peak: 1.5   # default 1.5 full scales. With no light saturated, the
                                  # brightest is driven towards this (just past saturation).
   gain: 0.5                      # default 0.5, in (0, 1]. Fraction of the error corrected per frame.

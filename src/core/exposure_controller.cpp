@@ -67,6 +67,9 @@ bool ExposureConfig::validate(std::string* error) const {
   if (!(unsaturated_target_peak > 1.0 && std::isfinite(unsaturated_target_peak))) {
     return fail("exposure/unsaturated_target_peak must exceed 1 (full scale) and be finite");
   }
+  if (!(blob_deadband_px >= 0.0 && std::isfinite(blob_deadband_px))) {
+    return fail("exposure/blob_deadband_px must be finite and not negative");
+  }
   if (!(gain <= 1.0)) return fail("exposure/gain must be at most 1 (larger steps overshoot)");
   if (search_after_frames < 1) return fail("exposure/search_after_frames must be at least 1");
   return true;
@@ -119,7 +122,10 @@ double ExposureController::update(const ExposureObservation& observation, const 
     if (observation.saturated_lights > 0) {
       mode_ = ExposureMode::kBlobLimit;
       const double target = config_.target_blob_fraction * limits.max_blob_area_px;
-      step = config_.gain * (target - observation.largest_saturated_blob_px) / config_.blob_area_per_log_exposure_px;
+      const double error_px = target - observation.largest_saturated_blob_px;
+      if (std::abs(error_px) > config_.blob_deadband_px) {
+        step = config_.gain * error_px / config_.blob_area_per_log_exposure_px;
+      }
     } else {
       mode_ = ExposureMode::kRaiseToSaturation;
       const double peak = std::max(kMinPeak, observation.brightest_peak);

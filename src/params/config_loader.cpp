@@ -264,6 +264,7 @@ bool loadExposureConfig(const ParameterReader& reader, ExposureConfig* config, s
   keys.number("exposure/near_distance_m", &loaded.near_distance_m);
   keys.number("exposure/target_blob_fraction", &loaded.target_blob_fraction);
   keys.number("exposure/blob_area_per_log_exposure_px", &loaded.blob_area_per_log_exposure_px);
+  keys.number("exposure/blob_deadband_px", &loaded.blob_deadband_px);
   keys.number("exposure/unsaturated_target_peak", &loaded.unsaturated_target_peak);
   keys.number("exposure/gain", &loaded.gain);
   keys.number("exposure/max_step_up", &loaded.max_step_up);

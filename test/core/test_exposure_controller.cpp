@@ -77,11 +77,12 @@ TEST(ExposureController, RaisesFaintLightsTowardsSaturationAtTheStepLimit) {
 TEST(ExposureController, GrowsSmallSaturatedBlobsAndCutsLargeOnes) {
   ExposureConfig config;
   const FrameResult far = tracking(1200.0);
+  config.max_step_up = 1.0;  // the proportional step, not the clamp
   ExposureController grow(config);
   const double target = config.target_blob_fraction * config.far_max_blob_area_px;
-  const double up = grow.update(saturatedBlob(3), &far);
+  const double up = grow.update(saturatedBlob(2), &far);
   EXPECT_EQ(grow.mode(), ExposureMode::kBlobLimit);
-  EXPECT_NEAR(std::log(up / config.initial), config.gain * (target - 3.0) / config.blob_area_per_log_exposure_px, 1e-12);
+  EXPECT_NEAR(std::log(up / config.initial), config.gain * (target - 2.0) / config.blob_area_per_log_exposure_px, 1e-12);
   EXPECT_GT(up, config.initial);
 
   ExposureController cut(config);

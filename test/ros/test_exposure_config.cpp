@@ -39,7 +39,7 @@ std::string asText(const ExposureConfig& c) {
   text << c.enabled << ' ' << c.initial << ' ' << c.min << ' ' << c.max << ' ' << c.reference_distance_m << ' '
        << c.band_min_at_reference << ' ' << c.band_max_at_reference << ' ' << c.min_distance_m << ' '
        << c.far_max_blob_area_px << ' ' << c.near_max_blob_area_px << ' ' << c.far_distance_m << ' '
-       << c.near_distance_m << ' ' << c.target_blob_fraction << ' ' << c.blob_area_per_log_exposure_px << ' '
+       << c.near_distance_m << ' ' << c.target_blob_fraction << ' ' << c.blob_area_per_log_exposure_px << ' ' << c.blob_deadband_px << ' '
        << c.unsaturated_target_peak << ' ' << c.gain << ' ' << c.max_step_up << ' ' << c.max_step_down << ' '
        << c.search_after_frames << ' ' << c.search_step;
   return text.str();
@@ -53,7 +53,7 @@ TEST(ExposureConfigLoader, ShippedFileHoldsTheCodeDefaultsForEveryKey) {
   EXPECT_EQ(asText(loaded), asText(ExposureConfig()));
 
   const std::set<std::string> keys = keysOfTheController();
-  ASSERT_EQ(keys.size(), 20u) << "the header's comments could not be parsed, or a key is new";
+  ASSERT_EQ(keys.size(), 21u) << "the header's comments could not be parsed, or a key is new";
   for (const std::string& key : keys) {
     double number = 0.0;
     bool flag = false;

@@ -7,7 +7,8 @@
  *  The controller works on the logarithm of the relative exposure. Per frame:
  *  - a light saturated beyond the blob limit, or the largest saturated blob off its target
  *    (target_blob_fraction of the limit): step by gain * (target - area) / blob_area_per_log_exposure_px
- *    (a Gaussian spot's saturated area grows by 2 pi sigma^2 per e-fold of exposure);
+ *    (a Gaussian spot's saturated area grows by 2 pi sigma^2 per e-fold of exposure), none within
+ *    blob_deadband_px of the target: areas come in whole pixels, the command should not dither;
  *  - lights but none saturated: step by gain * ln(unsaturated_target_peak / brightest peak), up
  *    towards saturating the brightest light;
  *  - no lights for search_after_frames frames: sweep the allowed range up and down (search);
@@ -43,6 +44,7 @@ struct ExposureConfig {
   double near_distance_m = 100.0;             // exposure/near_distance_m: near blob limit from here in
   double target_blob_fraction = 0.6;          // exposure/target_blob_fraction: of the limit, aimed at
   double blob_area_per_log_exposure_px = 3.0; // exposure/blob_area_per_log_exposure_px
+  double blob_deadband_px = 1.0;              // exposure/blob_deadband_px: no step this close to the target
   double unsaturated_target_peak = 1.5;       // exposure/unsaturated_target_peak: full scales aimed at
   double gain = 0.5;                          // exposure/gain: of the log-exposure step
   double max_step_up = 0.15;                  // exposure/max_step_up: ln(exposure) per frame
