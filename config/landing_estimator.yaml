@@ -116,11 +116,15 @@ integrity:
   confidence: 0.999         # default 0.999. The protection levels bound the position error with
                             # this probability when the measurements are fault-free.
   false_alarm_probability: 0.001   # default 0.001. Of the chi-square test on the residuals.
-  residual_sigma_px: 0.5    # default 0.5 px. Expected reprojection residual per image axis of a
-                            # matched beacon, fault-free (centroid noise plus model errors).
+  residual_sigma_px: 0.8    # default 0.8 px. Expected reprojection residual per image axis of a
+                            # matched beacon, fault-free (centroid noise plus model errors; 0.5
+                            # alarmed on 20 % of the default scenario's fault-free frames).
   min_matched_fraction: 0.6 # default 0.6 of the visible beacons matched for integrity.
   min_matched: 4            # default 4 (at least 4). Fewer matched beacons: no integrity.
-  covariance_inflation: 1.0 # default 1. Scale on the pose covariance's sigmas in the levels.
+  covariance_inflation: 1.5 # default 1.5. Scale on the pose covariance's sigmas in the levels
+                            # (the vertical sigma is optimistic: 93 % of frames within 3 sigma).
+  min_tracking_s: 5.0       # default 5 s. No integrity until TRACKING has held this long: a lock
+                            # on the rows shifted by one beacon spacing fits frame by frame.
 
 # --- Inputs and time ---------------------------------------------------------------------------
 camera_tf_wait_s: 2.0       # default 2 s (message time). How long to wait for tf base_frame ->

@@ -28,6 +28,7 @@ uint8 INTEGRITY_NOT_TRACKING=1
 uint8 INTEGRITY_TOO_FEW_MATCHED=2
 uint8 INTEGRITY_LOW_MATCHED_FRACTION=3
 uint8 INTEGRITY_RESIDUALS_TOO_LARGE=4
+uint8 INTEGRITY_SETTLING=5           # tracking for less than integrity/min_tracking_s
 uint8 integrity_verdict
 string integrity_verdict_name
 float32 matched_fraction              # matched / visible beacons under the estimate

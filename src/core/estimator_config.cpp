@@ -112,6 +112,7 @@ bool EstimatorConfig::validate(std::string* error) const {
   c.inRange("integrity/min_matched_fraction", integrity.min_matched_fraction, 0.0, 1.0);
   c.inRange("integrity/min_matched", integrity.min_matched, 4, 1000);
   c.inRange("integrity/covariance_inflation", integrity.covariance_inflation, 1.0, 1000.0);
+  c.inRange("integrity/min_tracking_s", integrity.min_tracking_s, 0.0, 1000.0);
 
   c.finite("initial_pose/x", prior.x);
   c.finite("initial_pose/y", prior.y);

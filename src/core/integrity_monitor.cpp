@@ -42,6 +42,7 @@ const char* toString(IntegrityVerdict verdict) {
     case IntegrityVerdict::kTooFewMatched: return "TOO_FEW_MATCHED";
     case IntegrityVerdict::kLowMatchedFraction: return "LOW_MATCHED_FRACTION";
     case IntegrityVerdict::kResidualsTooLarge: return "RESIDUALS_TOO_LARGE";
+    case IntegrityVerdict::kSettling: return "SETTLING";
   }
   return "UNKNOWN";
 }
@@ -79,7 +80,7 @@ double IntegrityMonitor::chiSquareThreshold(int dof) const {
   return k * std::pow(1.0 - c + false_alarm_quantile_ * std::sqrt(c), 3);
 }
 
-IntegrityResult IntegrityMonitor::evaluate(bool tracking, const Eigen::Isometry3d& runway_to_base,
+IntegrityResult IntegrityMonitor::evaluate(bool tracking, double tracking_for_s, const Eigen::Isometry3d& runway_to_base,
                                            const Eigen::Matrix3d& position_covariance, const CameraModel& camera,
                                            const Eigen::Isometry3d& base_to_camera,
                                            const std::vector<Eigen::Vector2d>& beacons,
@@ -125,6 +126,8 @@ IntegrityResult IntegrityMonitor::evaluate(bool tracking, const Eigen::Isometry3
     r.verdict = IntegrityVerdict::kLowMatchedFraction;
   } else if (r.chi_square > r.chi_square_threshold) {
     r.verdict = IntegrityVerdict::kResidualsTooLarge;
+  } else if (tracking_for_s < config_.min_tracking_s) {
+    r.verdict = IntegrityVerdict::kSettling;
   } else {
     r.verdict = IntegrityVerdict::kOk;
   }

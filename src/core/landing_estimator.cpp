@@ -430,7 +430,8 @@ class LandingEstimator::Impl {
     Eigen::Isometry3d runway_to_base = Eigen::Isometry3d::Identity();
     runway_to_base.linear() = r->pose.orientation.normalized().toRotationMatrix();
     runway_to_base.translation() = r->pose.position;
-    r->integrity = integrity_.evaluate(state_ == EstimatorState::kTracking, runway_to_base,
+    const bool tracking = state_ == EstimatorState::kTracking;
+    r->integrity = integrity_.evaluate(tracking, tracking ? r->stamp - tracking_since_ : 0.0, runway_to_base,
                                        r->pose.covariance.topLeftCorner<3, 3>(), camera_, base_to_camera_,
                                        config_.runway.beacons, ideal_lights_, config_.filter.match_radius_px);
   }

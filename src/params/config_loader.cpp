@@ -161,6 +161,7 @@ void loadIntegrity(KeyLoader& keys, IntegrityConfig* c) {
   keys.number("integrity/min_matched_fraction", &c->min_matched_fraction);
   keys.integer("integrity/min_matched", &c->min_matched);
   keys.number("integrity/covariance_inflation", &c->covariance_inflation);
+  keys.number("integrity/min_tracking_s", &c->min_tracking_s);
 }
 
 void loadRateRange(KeyLoader& keys, const std::string& input, RateRange* range) {

@@ -34,13 +34,21 @@ std::vector<Eigen::Vector2d> lightsSeenFrom(const test::TruthPose& truth, const 
 
 class IntegrityMonitorTest : public ::testing::Test {
  protected:
+  IntegrityMonitorTest() {
+    // Fixed here rather than the defaults (which are tuned on the simulator), so the expected
+    // levels below can be worked out by hand.
+    config_.residual_sigma_px = 0.5;
+    config_.covariance_inflation = 1.0;
+  }
+
   IntegrityResult evaluate(const test::TruthPose& estimate, const std::vector<Eigen::Vector2d>& lights,
                            bool tracking = true) const {
-    return IntegrityMonitor(config_).evaluate(tracking, isometry(estimate), covariance_, camera_,
+    return IntegrityMonitor(config_).evaluate(tracking, tracking_for_s_, isometry(estimate), covariance_, camera_,
                                               test::makeBaseToCamera(), runway_.beacons, lights, kMatchRadiusPx);
   }
 
   IntegrityConfig config_;
+  double tracking_for_s_ = 10.0;
   CameraModel camera_ = test::makeCamera();
   RunwayModel runway_ = test::makeRunway();
   test::TruthPose truth_ = test::approachPose(4.0);  // 500 m before the landing point
@@ -120,6 +128,10 @@ TEST_F(IntegrityMonitorTest, MissingLightsAndClutterAreFlagged) {
   EXPECT_FALSE(evaluate(truth_, clutter).integrity_ok);
 
   EXPECT_EQ(evaluate(truth_, lights, false).verdict, IntegrityVerdict::kNotTracking);
+  tracking_for_s_ = config_.min_tracking_s - 0.1;
+  EXPECT_EQ(evaluate(truth_, lights).verdict, IntegrityVerdict::kSettling);
+  tracking_for_s_ = config_.min_tracking_s;
+  EXPECT_TRUE(evaluate(truth_, lights).integrity_ok);
   EXPECT_EQ(evaluate(truth_, {}).verdict, IntegrityVerdict::kTooFewMatched);
 }
 

@@ -74,10 +74,11 @@ struct FilterConfig {
 struct IntegrityConfig {
   double confidence = 0.999;          // integrity/confidence: probability that the error lies within the protection levels
   double false_alarm_probability = 0.001;  // integrity/false_alarm_probability: of the residual chi-square test
-  double residual_sigma_px = 0.5;     // integrity/residual_sigma_px: expected reprojection residual per axis, fault-free
+  double residual_sigma_px = 0.8;     // integrity/residual_sigma_px: expected reprojection residual per axis, fault-free
   double min_matched_fraction = 0.6;  // integrity/min_matched_fraction: of visible beacons matched, for integrity
   int min_matched = 4;                // integrity/min_matched: beacons matched (at least 4: a 6-DoF fit needs redundancy)
-  double covariance_inflation = 1.0;  // integrity/covariance_inflation: scale on the pose covariance's sigmas
+  double covariance_inflation = 1.5;  // integrity/covariance_inflation: scale on the pose covariance's sigmas
+  double min_tracking_s = 5.0;        // integrity/min_tracking_s: no integrity until the lock has held this long
 };
 
 /*! The INS prior: where the approach starts, in the runway frame. */

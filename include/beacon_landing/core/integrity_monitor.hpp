@@ -26,6 +26,8 @@ enum class IntegrityVerdict {
   kTooFewMatched = 2,       // fewer than integrity/min_matched beacons matched
   kLowMatchedFraction = 3,  // too many visible beacons without a light: wrong pose or occlusion
   kResidualsTooLarge = 4,   // the chi-square test on the residuals failed
+  kSettling = 5,            // tracking for less than integrity/min_tracking_s: an along-track alias
+                            // (the rows shifted by one spacing) is consistent frame by frame
 };
 const char* toString(IntegrityVerdict verdict);
 
@@ -49,10 +51,10 @@ class IntegrityMonitor {
   /*! \p config must have passed EstimatorConfig::validate(). The quantiles are computed here. */
   explicit IntegrityMonitor(const IntegrityConfig& config);
 
-  /*! \p runway_to_base: the estimate; \p position_covariance: its 3x3 position block (runway
+  /*! \p tracking_for_s: time since the filter entered TRACKING; \p runway_to_base: the estimate; \p position_covariance: its 3x3 position block (runway
    *  frame); \p ideal_lights: the frame's detections in ideal pixels; a beacon is matched when
    *  a light lies within \p match_radius_px of its projection. No allocation. */
-  IntegrityResult evaluate(bool tracking, const Eigen::Isometry3d& runway_to_base,
+  IntegrityResult evaluate(bool tracking, double tracking_for_s, const Eigen::Isometry3d& runway_to_base,
                            const Eigen::Matrix3d& position_covariance, const CameraModel& camera,
                            const Eigen::Isometry3d& base_to_camera, const std::vector<Eigen::Vector2d>& beacons,
                            const std::vector<Eigen::Vector2d>& ideal_lights, double match_radius_px) const;
