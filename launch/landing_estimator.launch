@@ -2,8 +2,8 @@
 <!-- The landing estimator, as a nodelet in a manager (default) or as a standalone node.
      Inputs are remappable; the camera_info topic is always the image topic's sibling
      (e.g. image:=/uav/ir/image_raw reads /uav/ir/camera_info), as with image_transport.
-     Outputs are private: <ns>/<name>/pose, odom, particles, detections, status,
-     runway_markers, debug_image. -->
+     Outputs are private: <ns>/<name>/pose, odom, guidance, particles, detections, status,
+     runway_markers, debug_image; <ns>/<name>/set_parameters is dynamic_reconfigure. -->
 <launch>
   <arg name="ns" default="/"/>                          <!-- namespace of the whole estimator -->
   <arg name="name" default="landing_estimator"/>        <!-- node / nodelet name -->

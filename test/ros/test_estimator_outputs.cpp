@@ -11,17 +11,11 @@
 #include <map>
 #include <string>
 
+#include "wait_for.hpp"
+
 namespace {
 
-template <typename Predicate>
-bool waitFor(Predicate done, double timeout_s) {
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
-  while (!done() && ros::ok() && ros::WallTime::now() < deadline) {
-    ros::spinOnce();
-    ros::WallDuration(0.01).sleep();
-  }
-  return done();
-}
+using beacon_landing::test::waitFor;
 
 /*! The newest status of each diagnostic task whose name contains one of a few words. */
 struct DiagnosticsSeen {

@@ -15,6 +15,8 @@
 
 #include <set>
 
+#include "wait_for.hpp"
+
 namespace {
 
 std::string param(const std::string& name) {
@@ -23,16 +25,7 @@ std::string param(const std::string& name) {
   return value;
 }
 
-/*! Spins until \p done or \p timeout_s passes; returns done(). */
-template <typename Predicate>
-bool waitFor(Predicate done, double timeout_s) {
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
-  while (!done() && ros::ok() && ros::WallTime::now() < deadline) {
-    ros::spinOnce();
-    ros::WallDuration(0.01).sleep();
-  }
-  return done();
-}
+using beacon_landing::test::waitFor;
 
 TEST(LandingEstimatorRos, PublishesOnePosePerCameraFrame) {
   ros::NodeHandle nh;

@@ -9,17 +9,11 @@
 
 #include <string>
 
+#include "wait_for.hpp"
+
 namespace {
 
-template <typename Predicate>
-bool waitFor(Predicate done, double timeout_s) {
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
-  while (!done() && ros::ok() && ros::WallTime::now() < deadline) {
-    ros::spinOnce();
-    ros::WallDuration(0.01).sleep();
-  }
-  return done();
-}
+using beacon_landing::test::waitFor;
 
 /*! Sets one integer parameter; returns the value the server answers with. */
 int setInt(const std::string& name, int value) {
