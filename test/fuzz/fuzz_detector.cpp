@@ -75,13 +75,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // The remaining bytes are the pixels, tiled over the frame (a short input still makes a
   // large frame with structure); mode 1 adds a saturated frame, mode 2 an all-black one.
   const std::vector<std::uint8_t> pixels = in.ConsumeBytes<std::uint8_t>(in.remaining_bytes() / 2 + 1);
-  std::vector<std::uint8_t> frame(step * static_cast<std::size_t>(height) + 1);
-  for (std::size_t i = 0; i < frame.size(); ++i) {
-    switch (fill_mode) {
-      case 1: frame[i] = 0xff; break;
-      case 2: frame[i] = 0; break;
-      default: frame[i] = pixels.empty() ? 0 : pixels[i % pixels.size()];
-    }
+  std::vector<std::uint8_t> frame(step * static_cast<std::size_t>(height) + 1, fill_mode == 1 ? 0xff : 0);
+  if (fill_mode != 1 && fill_mode != 2 && !pixels.empty()) {  // whole copies: fast when instrumented
+    for (std::size_t at = 0; at < frame.size(); at += pixels.size())
+      std::copy_n(pixels.begin(), std::min(pixels.size(), frame.size() - at), frame.begin() + at);
   }
 
   GreyImageView view;

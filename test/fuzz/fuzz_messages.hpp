@@ -16,6 +16,8 @@
 #include <sensor_msgs/Range.h>
 #include <sensor_msgs/image_encodings.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -24,6 +26,15 @@
 
 namespace beacon_landing {
 namespace fuzz {
+
+/*! Repeats \p bytes over \p data in whole copies (a per-byte loop is slow under the sanitizers
+ *  and the fuzzer's instrumentation). */
+inline void tile(const std::vector<std::uint8_t>& bytes, std::vector<std::uint8_t>* data) {
+  if (bytes.empty()) return;
+  for (std::size_t at = 0; at < data->size(); at += bytes.size()) {
+    std::copy_n(bytes.begin(), std::min(bytes.size(), data->size() - at), data->begin() + at);
+  }
+}
 
 inline double hostileDouble(FuzzedDataProvider& in) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -148,15 +159,15 @@ inline void mutate(FuzzedDataProvider& in, sensor_msgs::Image* m) {
   switch (in.ConsumeIntegralInRange<int>(0, 7)) {
     case 0: {  // random geometry and content
       m->encoding = kEncodings[in.ConsumeIntegralInRange<int>(0, 9)];
-      m->width = in.ConsumeIntegralInRange<std::uint32_t>(0, 1024);
-      m->height = in.ConsumeIntegralInRange<std::uint32_t>(0, 1024);
+      m->width = in.ConsumeIntegralInRange<std::uint32_t>(0, 256);  // small: many executions
+      m->height = in.ConsumeIntegralInRange<std::uint32_t>(0, 256);
       m->step = in.ConsumeIntegralInRange<std::uint32_t>(0, 4 * m->width + 8);
       m->is_bigendian = in.ConsumeIntegral<std::uint8_t>() & 1;
       const std::size_t want = static_cast<std::size_t>(m->step) * m->height;
       const std::size_t size = in.ConsumeBool() ? want : in.ConsumeIntegralInRange<std::size_t>(0, want + 16);
       const std::vector<std::uint8_t> bytes = in.ConsumeBytes<std::uint8_t>(64);
-      m->data.resize(size);
-      for (std::size_t i = 0; i < size; ++i) m->data[i] = bytes.empty() ? 0 : bytes[i % bytes.size()];
+      m->data.assign(size, 0);
+      tile(bytes, &m->data);
       break;
     }
     case 1: m->encoding = kEncodings[in.ConsumeIntegralInRange<int>(0, 9)]; break;
@@ -164,8 +175,10 @@ inline void mutate(FuzzedDataProvider& in, sensor_msgs::Image* m) {
     case 3: m->step = in.ConsumeIntegralInRange<std::uint32_t>(0, 2 * m->step); break;
     case 4: {  // the scene's size, all saturated, all black or speckled
       const int mode = in.ConsumeIntegralInRange<int>(0, 2);
-      for (std::size_t i = 0; i < m->data.size(); ++i)
-        m->data[i] = mode == 0 ? 255 : mode == 1 ? 0 : ((i * 2654435761u) >> 7) % 97 == 0 ? 255 : 10;
+      std::fill(m->data.begin(), m->data.end(), mode == 0 ? 255 : mode == 1 ? 0 : 10);
+      if (mode == 2) {
+        for (std::size_t i = 37; i < m->data.size(); i += 97) m->data[i] = 255;
+      }
       break;
     }
     case 5: {  // the same bytes as mono16 of either byte order (half the width)

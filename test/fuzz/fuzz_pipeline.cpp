@@ -76,7 +76,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
       case 4: pipeline.onMagneticField(fuzz::magneticField(in, w.scene.imu(t, stamp))); break;
       case 5: {
-        if (images >= 8) break;  // bounds the time per input (a frame costs milliseconds under ASan)
+        if (images >= 4) break;  // bounds the time per input (a frame costs milliseconds under ASan)
         ++images;
         sensor_msgs::CameraInfo info = w.scene.cameraInfo(stamp);
         sensor_msgs::Image image = w.scene.image(t, stamp);
