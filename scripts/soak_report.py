@@ -40,8 +40,10 @@ print(f"  growth after first loop: {growth_mb:+.2f} MB (limit {a.max_growth_mb} 
 step = max(1, len(rows) // 10)
 print("  curve (t s: MB): " + ", ".join(f"{t:.0f}: {kb / 1024:.1f}" for t, kb in rows[::step]))
 
-# Expected on a looping bag: the pipeline's reset and tf2_ros's own buffer clear at each jump.
-expected = re.compile(r"time jumped back by .* estimator reset|Detected jump back in time of .* Clearing TF buffer")
+# Expected on a looping bag: the pipeline's reset, tf2_ros's buffer clear and message_filters'
+# queue clear at each jump.
+expected = re.compile(r"time jumped back by .* estimator reset|Detected jump back in time of .* Clearing TF buffer|"
+                      r"Detected jump back in time\. Clearing the message filters queue")
 ansi = re.compile(r"\x1b\[[0-9;]*m|\x1b\][^\x07\n]*(\x07|$)|\]2;.*$")
 noise = re.compile(r"^(\.\.\. logging to|Checking log directory|started roslaunch server|SUMMARY|=+$|PARAMETERS|NODES|"
                    r"ROS_MASTER_URI|process\[|setting /run_id|auto-starting|Done checking log|Press Ctrl-C|"
@@ -60,7 +62,7 @@ for raw in open(a.log, errors="replace"):
     key = re.sub(r"\[ *\w+\] \[[0-9., ]+\]: ", "", line)
     key = re.sub(r"[-+]?\d+(\.\d+)?", "N", key)[:160]
     unexpected.setdefault(key, [0, line])[0] += 1
-print(f"  expected time-jump lines (pipeline resets + tf2 buffer clears): {resets}")
+print(f"  expected time-jump lines (pipeline resets, tf2 and message_filters clears): {resets}")
 total = sum(v[0] for v in unexpected.values())
 print(f"  other log lines: {total} ({len(unexpected)} kinds)")
 for key, (count, first) in sorted(unexpected.items(), key=lambda kv: -kv[1][0])[:25]:

@@ -70,6 +70,9 @@ bool LandingEstimatorRos::start() {
   camera_sync_ =
       std::make_unique<message_filters::TimeSynchronizer<sensor_msgs::Image, sensor_msgs::CameraInfo>>(
           image_filter_, info_filter_, kCameraSyncQueue);
+  // After a jump back in sim time (a looping bag) stale half pairs of the old loop would hold the
+  // queue and push out every new pair: clear it, as tf2_ros does with its buffer.
+  camera_sync_->setReset(true);
   camera_sync_->registerCallback(
       boost::bind(&LandingEstimatorRos::onCamera, this, boost::placeholders::_1, boost::placeholders::_2));
   image_filter_.registerCallback(
