@@ -109,9 +109,9 @@ filter:
   attitude_sigma_deg: 0.5   # default 0.5 deg. IMU roll/pitch error the refinement may correct.
   attitude_bias_gain: 0.05  # default 0.05 per frame, low-pass gain of the attitude correction.
   centroid_sigma_px: 0.3    # default 0.3 px. Detector centroid noise assumed by the refinement.
-  refine_prior_inflation: 25.0   # default 25. Scale of the particle covariance used as its prior:
-                            # far out the cloud, held to the IMU's biased pitch, is confidently
-                            # wrong along the runway; a weak prior lets the beacons correct it.
+  refine_prior_inflation: 4.0    # default 4. Scale of the particle covariance used as its prior.
+                            # Weaker (e.g. 25) corrects the cloud's pitch-biased along-track error
+                            # far out sooner, but measured more one-spacing alias locks.
   smooth_position: true     # default true. Publish a Kalman filter over the refined positions,
                             # moved frame to frame by the cloud's velocity: far out it averages the
                             # single-frame noise of the along-runway position.
