@@ -70,39 +70,25 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(tests synthetic_input_publisher)
 
   find_package(rostest REQUIRED)
-  add_rostest_gtest(test_landing_estimator_ros test/ros/landing_estimator_nodelet.test
-    test/ros/test_landing_estimator_ros.cpp)
-  target_compile_options(test_landing_estimator_ros PRIVATE ${BEACON_LANDING_WARNINGS})
-  target_link_libraries(test_landing_estimator_ros ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
-  add_dependencies(test_landing_estimator_ros ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp
-    synthetic_input_publisher beacon_landing_nodelets)
+  # A gtest node run by rostest: <target> <launch file> <source> [targets the launch file starts...]
+  function(beacon_landing_add_rostest target launch_file source)
+    add_rostest_gtest(${target} ${launch_file} ${source})
+    target_compile_options(${target} PRIVATE ${BEACON_LANDING_WARNINGS})
+    target_link_libraries(${target} ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+    add_dependencies(${target} ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp ${ARGN})
+  endfunction()
+
+  beacon_landing_add_rostest(test_landing_estimator_ros test/ros/landing_estimator_nodelet.test
+    test/ros/test_landing_estimator_ros.cpp synthetic_input_publisher beacon_landing_nodelets)
   add_rostest(test/ros/landing_estimator_node.test DEPENDENCIES test_landing_estimator_ros landing_estimator_node)
-
-  add_rostest_gtest(test_bad_input_ros test/ros/bad_input.test test/ros/test_bad_input_ros.cpp)
-  target_compile_options(test_bad_input_ros PRIVATE ${BEACON_LANDING_WARNINGS})
-  target_link_libraries(test_bad_input_ros ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
-  add_dependencies(test_bad_input_ros ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp
+  beacon_landing_add_rostest(test_bad_input_ros test/ros/bad_input.test test/ros/test_bad_input_ros.cpp
     beacon_landing_nodelets synthetic_input_publisher)
-
-  add_rostest_gtest(test_estimator_outputs test/ros/estimator_outputs.test test/ros/test_estimator_outputs.cpp)
-  target_compile_options(test_estimator_outputs PRIVATE ${BEACON_LANDING_WARNINGS})
-  target_link_libraries(test_estimator_outputs ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
-  add_dependencies(test_estimator_outputs ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp
+  beacon_landing_add_rostest(test_estimator_outputs test/ros/estimator_outputs.test
+    test/ros/test_estimator_outputs.cpp synthetic_input_publisher beacon_landing_nodelets)
+  beacon_landing_add_rostest(test_reconfigure test/ros/reconfigure.test test/ros/test_reconfigure.cpp
     synthetic_input_publisher beacon_landing_nodelets)
-
-  add_rostest_gtest(test_reconfigure test/ros/reconfigure.test test/ros/test_reconfigure.cpp)
-  target_compile_options(test_reconfigure PRIVATE ${BEACON_LANDING_WARNINGS})
-  target_link_libraries(test_reconfigure ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
-  add_dependencies(test_reconfigure ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp
-    synthetic_input_publisher beacon_landing_nodelets)
-
-  add_rostest_gtest(test_vision_pose_bridge test/ros/vision_pose_bridge.test test/ros/test_vision_pose_bridge.cpp)
-  target_compile_options(test_vision_pose_bridge PRIVATE ${BEACON_LANDING_WARNINGS})
-  target_link_libraries(test_vision_pose_bridge ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
-  add_dependencies(test_vision_pose_bridge vision_pose_bridge)
-
-  add_rostest_gtest(test_bad_parameters test/ros/bad_parameters.test test/ros/test_bad_parameters.cpp)
-  target_compile_options(test_bad_parameters PRIVATE ${BEACON_LANDING_WARNINGS})
-  target_link_libraries(test_bad_parameters ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
-  add_dependencies(test_bad_parameters ${catkin_EXPORTED_TARGETS} beacon_landing_nodelets)
+  beacon_landing_add_rostest(test_vision_pose_bridge test/ros/vision_pose_bridge.test
+    test/ros/test_vision_pose_bridge.cpp vision_pose_bridge)
+  beacon_landing_add_rostest(test_bad_parameters test/ros/bad_parameters.test test/ros/test_bad_parameters.cpp
+    beacon_landing_nodelets)
 endif()
