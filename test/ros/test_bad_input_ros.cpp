@@ -38,7 +38,10 @@ TEST(BadInputRos, WarnsCountsAndRecovers) {
       "/diagnostics", 10, [&](const diagnostic_msgs::DiagnosticArrayConstPtr& msg) {
         for (const auto& entry : msg->status) {
           if (entry.name.find("landing estimator") == std::string::npos) continue;
-          if (entry.message == "images without camera_info") camera_info_flagged = true;
+          // The task merges this into its summary, after the state.
+          if (entry.message.find("images without camera_info") != std::string::npos) {
+            camera_info_flagged = true;
+          }
           for (const auto& pair : entry.values) {
             if (pair.key == "rejected imu: non-finite value") imu_rejections = std::stoul(pair.value);
           }
