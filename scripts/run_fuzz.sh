@@ -51,11 +51,10 @@ mkdir -p "$out/obj" "$out/bin"
 flags=(-std=c++17 -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
   -I"$repo/include" -I"$repo/test/fuzz" -isystem "$ws/devel/include" -isystem /usr/include/eigen3
   -isystem /usr/include/opencv4 -DBEACON_LANDING_FUZZ)
-sources=(src/core/camera_model.cpp src/core/estimator_config.cpp src/core/beacon_detector.cpp
-  src/core/nearest_light_field.cpp src/core/particle_set.cpp src/core/motion_model.cpp
-  src/core/beacon_likelihood.cpp src/core/sensor_likelihoods.cpp src/core/pose_refiner.cpp
-  src/core/pose_hypotheses.cpp src/core/imu_buffer.cpp src/core/landing_estimator.cpp
-  src/ros/message_adapters.cpp src/ros/estimator_pipeline.cpp test/ros/synthetic_scene.cpp)
+# The whole core (every file of cmake/core.cmake's library) plus what the harnesses drive.
+sources=()
+for source in "$repo"/src/core/*.cpp; do sources+=("src/core/$(basename "$source")"); done
+sources+=(src/ros/message_adapters.cpp src/ros/estimator_pipeline.cpp test/ros/synthetic_scene.cpp)
 libs=(-lroscpp_serialization -lrostime -ltf2 -lconsole_bridge -lopencv_imgproc -lopencv_core -lboost_system)
 
 build_start=$(date +%s)

@@ -28,7 +28,8 @@ ws=${BEACON_LANDING_WS:-$repo/.ws}-asan
 start=$(date +%s)
 mkdir -p "$ws/src"
 ln -sfn "$repo" "$ws/src/beacon_landing"
-san="-fsanitize=address,undefined -fno-omit-frame-pointer"
+# gcc 12 at -O1 with ASan warns maybe-uninitialized inside libstdc++'s <regex>: not our code.
+san="-fsanitize=address,undefined -fno-omit-frame-pointer -Wno-maybe-uninitialized"
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cd "$ws"
