@@ -1,7 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <vector>
 
@@ -161,7 +159,8 @@ TEST(IrRenderer, GroundTextureIsFixedToTheGround) {
   EXPECT_LT(cv::norm(first(a), shifted(b), cv::NORM_L1) / a.area(), 8.0);
 }
 
-TEST(IrRenderer, RendersAnApproachFrameQuickly) {
+// Frame time is the benchmark's business (bench/), not a unit test's: this checks what comes out.
+TEST(IrRenderer, RendersTheBeaconsOfAnApproach) {
   const Scenario scenario;
   const CameraModel camera = makeCamera(scenario.camera);
   IrRenderer renderer(camera, scenario.camera, scenario.scene, scenario.site, 1);
@@ -169,8 +168,7 @@ TEST(IrRenderer, RendersAnApproachFrameQuickly) {
   std::vector<PointSource> sources;
   for (const Eigen::Vector2d& b : scenario.beacons.positions) sources.push_back({Eigen::Vector3d(b.x(), b.y(), 0.0), 30.0, 0.15});
   cv::Mat image;
-  std::vector<double> milliseconds;
-  for (int i = 0; i < 30; ++i) {
+  for (int i = 0; i < 30; i += 10) {
     const TrajectoryState state = trajectory.at(1.0 * i);
     Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
     base.linear() = state.orientation.toRotationMatrix();
@@ -178,15 +176,14 @@ TEST(IrRenderer, RendersAnApproachFrameQuickly) {
     FrameContent content;
     content.runway_from_camera = base * baseFromCameraOptical(scenario.camera.mount);
     content.sources = &sources;
-    const auto begin = std::chrono::steady_clock::now();
     renderer.render(content, &image);
-    milliseconds.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count());
+    ASSERT_EQ(image.type(), CV_8UC1);
+    EXPECT_EQ(image.cols, camera.width());
+    EXPECT_EQ(image.rows, camera.height());
+    double brightest = 0.0;
+    cv::minMaxLoc(image, nullptr, &brightest);
+    EXPECT_GT(brightest, cv::mean(image)[0] + 50.0) << "no beacon stands out at t = " << i << " s";
   }
-  std::sort(milliseconds.begin(), milliseconds.end());
-  const double median = milliseconds[milliseconds.size() / 2];
-  std::printf("[ timing   ] 640x512 frame: median %.2f ms, max %.2f ms\n", median, milliseconds.back());
-  EXPECT_EQ(image.type(), CV_8UC1);
-  EXPECT_LT(median, 20.0) << "generous bound for a shared machine; the target is well under 10 ms";
 }
 
 }  // namespace
