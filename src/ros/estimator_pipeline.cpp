@@ -108,7 +108,10 @@ class EstimatorPipeline::Impl {
         return;
       }
       processed = recordCore("image", estimator_.processImage(view, result), view.stamp);
-      if (processed) reportDegradedFrame(*result);
+      if (processed) {
+        last_frame_ = view;
+        reportDegradedFrame(*result);
+      }
     });
     return processed;
   }
@@ -137,6 +140,7 @@ class EstimatorPipeline::Impl {
 
   void setNoticeHandler(RejectionHandler on_notice) { on_notice_ = std::move(on_notice); }
   void setTimeJumpHandler(std::function<void()> on_time_jump) { on_time_jump_ = std::move(on_time_jump); }
+  const GreyImageView& lastFrame() const { return last_frame_; }
   unsigned long timeJumpResets() const { return time_jump_resets_; }
   const RejectionCounters& rejections() const { return counters_; }
   LandingEstimator& estimator() { return estimator_; }
@@ -358,6 +362,7 @@ class EstimatorPipeline::Impl {
   CameraModel camera_;
   bool camera_changed_ = false;
   cv::Mat grey_buffer_;
+  GreyImageView last_frame_;
 
   Eigen::Vector3d body_rate_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d body_rate_covariance_ = Eigen::Matrix3d::Zero();
@@ -386,6 +391,7 @@ bool EstimatorPipeline::onImage(const sensor_msgs::Image& image, const sensor_ms
                                 FrameResult* result) {
   return impl_->onImage(image, info, result);
 }
+const GreyImageView& EstimatorPipeline::lastFrame() const { return impl_->lastFrame(); }
 bool EstimatorPipeline::lastBodyRate(Eigen::Vector3d* rate, Eigen::Matrix3d* covariance) const {
   return impl_->lastBodyRate(rate, covariance);
 }

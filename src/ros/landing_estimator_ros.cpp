@@ -145,10 +145,10 @@ void LandingEstimatorRos::onCamera(const sensor_msgs::ImageConstPtr& image,
   has_result_ = true;
   publishFrame(*image, result, entry);
   publishDebugImage(image, result);
-  publishExposure(*image, result);
+  publishExposure(result);
 }
 
-void LandingEstimatorRos::publishExposure(const sensor_msgs::Image& image, const FrameResult& result) {
+void LandingEstimatorRos::publishExposure(const FrameResult& result) {
   if (!exposure_controller_) return;
   // A looping bag resets the estimator to its prior; the exposure starts over with it.
   if (pipeline_->timeJumpResets() != exposure_time_jump_resets_) {
@@ -156,15 +156,9 @@ void LandingEstimatorRos::publishExposure(const sensor_msgs::Image& image, const
     exposure_controller_->reset();
   }
   const LandingEstimator& estimator = pipeline_->estimator();
-  GreyImageView view;
-  // The pipeline accepted this image, so the view cannot fail here; an invalid one holds the command.
-  if (!greyViewFromImage(image, estimator.camera().width(), estimator.camera().height(), &exposure_image_buffer_,
-                         &view)
-           .accepted()) {
-    view = GreyImageView();
-  }
-  const ExposureObservation observation =
-      saturation_analyzer_.analyze(view, estimator.lastDetections(), estimator.config().detector.significant_bits);
+  // The frame the pipeline just estimated from: no second conversion of the image.
+  const ExposureObservation observation = saturation_analyzer_.analyze(
+      pipeline_->lastFrame(), estimator.lastDetections(), estimator.config().detector.significant_bits);
   std_msgs::Float64 command;
   command.data = exposure_controller_->update(observation, &result);
   exposure_pub_.publish(command);

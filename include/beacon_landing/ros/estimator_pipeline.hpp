@@ -61,6 +61,10 @@ class EstimatorPipeline {
   void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped& msg);
   /*! Returns true and fills \p result when the frame was processed. */
   bool onImage(const sensor_msgs::Image& image, const sensor_msgs::CameraInfo& info, FrameResult* result);
+  /*! The grey view the last processed frame was estimated from (exposure control reads it).
+   *  Points into that image message or into the pipeline's conversion buffer: valid while the
+   *  message lives and until the next onImage. */
+  const GreyImageView& lastFrame() const;
 
   /*! The newest accepted IMU body rate in the base frame and its covariance (for the twist of
    *  ~odom); false before the first IMU sample. */

@@ -21,7 +21,6 @@
 #include <chrono>
 #include <map>
 #include <memory>
-#include <opencv2/core.hpp>
 #include <string>
 
 #include "beacon_landing/core/exposure_controller.hpp"
@@ -62,7 +61,7 @@ class LandingEstimatorRos {
   void publishParticles(const std_msgs::Header& header);
   void publishDebugImage(const sensor_msgs::ImageConstPtr& image, const FrameResult& result);
   /*! The exposure law on the frame just processed; ~exposure_command. */
-  void publishExposure(const sensor_msgs::Image& image, const FrameResult& result);
+  void publishExposure(const FrameResult& result);
 
   void onRejection(const std::string& input, const std::string& reason);
   void onNotice(const std::string& input, const std::string& text);
@@ -120,7 +119,6 @@ class LandingEstimatorRos {
 
   std::unique_ptr<ExposureController> exposure_controller_;  // null: exposure/enabled false
   SaturationAnalyzer saturation_analyzer_;
-  cv::Mat exposure_image_buffer_;
   unsigned long exposure_time_jump_resets_ = 0;
   ros::Publisher exposure_pub_;
 };
