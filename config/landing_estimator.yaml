@@ -105,13 +105,12 @@ filter:
   imu_max_extrapolation_s: 0.1   # default 0.1 s. The core skips images further than this ahead
                             # of the newest IMU sample (see also max_future_s below).
   # Gauss-Newton refinement of the estimate.
-  refine: true              # default true. Polishes the estimate; learns the IMU's attitude error.
-  attitude_sigma_deg: 0.5   # default 0.5 deg. IMU roll/pitch error the refinement may correct.
-  attitude_bias_gain: 0.05  # default 0.05 per frame, low-pass gain of the attitude correction.
+  refine: true              # default true. Polishes the estimate on the associated beacons.
+  # The IMU's roll and pitch error is part of each particle's state (see particle_set.hpp).
+  attitude_sigma_deg: 0.5   # default 0.5 deg. Prior sigma of that error, each axis.
+  attitude_offset_noise_deg: 0.05  # default 0.05 deg per sqrt(s), random walk of that error.
   centroid_sigma_px: 0.3    # default 0.3 px. Detector centroid noise assumed by the refinement.
   refine_prior_inflation: 4.0    # default 4. Scale of the particle covariance used as its prior.
-                            # Weaker (e.g. 25) corrects the cloud's pitch-biased along-track error
-                            # far out sooner, but measured more one-spacing alias locks.
   smooth_position: true     # default true. Publish a Kalman filter over the refined positions,
                             # moved frame to frame by the cloud's velocity: far out it averages the
                             # single-frame noise of the along-runway position.

@@ -16,24 +16,45 @@ constexpr double kMinDepthM = 0.2;
 inline double robustCost(double d, double p, double q) {
   return q == 1.0 ? d / (d + p) : d / std::pow(d + p, q);
 }
+
+// sin and cos by their series: the offsets stay within kMaxAttitudeOffsetRad, where the error is
+// below 1e-7, and a particle then needs no trigonometric call for its attitude.
+inline double smallSin(double a) { return a * (1.0 - a * a * (1.0 / 6.0)); }
+inline double smallCos(double a) {
+  const double a2 = a * a;
+  return 1.0 - a2 * (0.5 - a2 * (1.0 / 24.0));
+}
 }  // namespace
 
 void BeaconLikelihood::prepare(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera,
                                double roll, double pitch) {
   camera_ = &camera;
-  const Eigen::Matrix3d r_pr = rotationFromYawPitchRoll(0.0, pitch, roll);
-  k_times_m_ = camera.K() * base_to_camera.linear().transpose() * r_pr.transpose();
-  camera_offset_ = r_pr * base_to_camera.translation();
+  roll_ = roll;
+  pitch_ = pitch;
+  const Eigen::Matrix3d k_camera = camera.K() * base_to_camera.linear().transpose();
+  k_camera_roll_ = k_camera * rotationFromYawPitchRoll(0.0, 0.0, roll).transpose();
+  pitch_t_ = rotationFromYawPitchRoll(0.0, pitch, 0.0).transpose();
+  k_camera_offset_ = k_camera * base_to_camera.translation();
 }
 
-Eigen::Matrix3d BeaconLikelihood::homography(double x, double y, double z, double yaw) const {
-  // Camera point of beacon b: K M Rz(-yaw) (b - T) - K M a, with b = (bx, by, 0).
+Eigen::Matrix3d BeaconLikelihood::homography(double x, double y, double z, double yaw, double roll_offset,
+                                             double pitch_offset) const {
+  // Camera point of beacon b = (bx, by, 0) seen from T:
+  //   K R_bc^T (R^T Rz(-yaw) (b - T) - t_bc),  R = Ry(pitch) E Rx(roll).
   const double c = std::cos(yaw), s = std::sin(yaw);
   Eigen::Matrix3d g;
-  g << c, s, -(c * x + s * y) - camera_offset_.x(),  //
-      -s, c, (s * x - c * y) - camera_offset_.y(),   //
-      0.0, 0.0, -z - camera_offset_.z();
-  return k_times_m_ * g;
+  g << c, s, -(c * x + s * y),  //
+      -s, c, s * x - c * y,     //
+      0.0, 0.0, -z;
+  const double cp = smallCos(pitch_offset), sp = smallSin(pitch_offset);
+  const double cr = smallCos(roll_offset), sr = smallSin(roll_offset);
+  Eigen::Matrix3d e_t;  // E^T
+  e_t << cp, 0.0, -sp,       //
+      sp * sr, cr, cp * sr,  //
+      sp * cr, -sr, cp * cr;
+  Eigen::Matrix3d h = k_camera_roll_ * (e_t * (pitch_t_ * g));
+  h.col(2) -= k_camera_offset_;
+  return h;
 }
 
 void BeaconLikelihood::setBeacons(const std::vector<Eigen::Vector2d>& beacons) {
@@ -67,8 +88,8 @@ void BeaconLikelihood::accumulate(const NearestLightField& field, const Likeliho
   double* d_sq = distance_sq_.data();
   double* cost = cost_.data();
   for (int i = 0; i < n; ++i) {
-    const Eigen::Matrix3d h =
-        homography(particles->x[i], particles->y[i], particles->z[i], particles->yaw[i]);
+    const Eigen::Matrix3d h = homography(particles->x[i], particles->y[i], particles->z[i], particles->yaw[i],
+                                         particles->roll_offset[i], particles->pitch_offset[i]);
     // Three stages per particle: the projections and the robust costs are branch-free loops the
     // compiler vectorises; only the lookups in between branch. A beacon behind the camera gets
     // a meaningless projection in stage 1 that stage 2 never reads.
@@ -106,9 +127,10 @@ void BeaconLikelihood::accumulate(const NearestLightField& field, const Likeliho
   }
 }
 
-void BeaconLikelihood::project(const Eigen::Vector3d& position, double yaw,
+void BeaconLikelihood::project(const Eigen::Vector3d& position, double yaw, const Eigen::Vector2d& attitude_offset,
                                std::vector<Eigen::Vector2d>* ideal, std::vector<bool>* visible) const {
-  const Eigen::Matrix3d h = homography(position.x(), position.y(), position.z(), yaw);
+  const Eigen::Matrix3d h =
+      homography(position.x(), position.y(), position.z(), yaw, attitude_offset.x(), attitude_offset.y());
   ideal->resize(beacons_.size());
   visible->resize(beacons_.size());
   for (size_t b = 0; b < beacons_.size(); ++b) {
@@ -120,10 +142,11 @@ void BeaconLikelihood::project(const Eigen::Vector3d& position, double yaw,
 }
 
 BeaconMatch BeaconLikelihood::match(const NearestLightField& field, const Eigen::Vector3d& position,
-                                    double yaw, double match_radius_px) const {
+                                    double yaw, const Eigen::Vector2d& attitude_offset,
+                                    double match_radius_px) const {
   std::vector<Eigen::Vector2d>& ideal = match_ideal_;
   std::vector<bool>& visible = match_visible_;
-  project(position, yaw, &ideal, &visible);
+  project(position, yaw, attitude_offset, &ideal, &visible);
   BeaconMatch m;
   double sum = 0.0;
   for (size_t b = 0; b < ideal.size(); ++b) {

@@ -82,7 +82,6 @@ class LandingEstimator::Impl {
     usable_streak_ = poor_streak_ = 0;
     last_usable_stamp_ = -1.0;
     has_previous_yaw_ = false;
-    roll_correction_ = pitch_correction_ = 0.0;
     refinement_ = RefinementResult();
     smoother_.reset();
     const PriorConfig& p = config_.prior;
@@ -90,10 +89,11 @@ class LandingEstimator::Impl {
          Eigen::Vector4d(p.sigma_xy, p.sigma_xy, p.sigma_z, p.sigma_yaw_rad), false);
   }
 
-  /*! Draws a fresh cloud; \p keep_motion keeps each particle's own track, climb and speed
-   *  (re-seeding after a loss), otherwise they come from the configured prior. */
+  /*! Draws a fresh cloud; \p keep_motion keeps each particle's own track, climb, speed and
+   *  attitude offsets (re-seeding after a loss), otherwise they come from the configured prior. */
   void seed(const Eigen::Vector3d& position, double yaw, const Eigen::Vector4d& sigma, bool keep_motion) {
     const FilterConfig& f = config_.filter;
+    const double attitude_sigma = degToRad(f.attitude_sigma_deg);
     for (int i = 0; i < particles_.size(); ++i) {
       particles_.x[i] = position.x() + sigma(0) * rng_.gaussian();
       particles_.y[i] = position.y() + sigma(1) * rng_.gaussian();
@@ -103,6 +103,10 @@ class LandingEstimator::Impl {
         particles_.track[i] = drawInitialTrack();
         particles_.climb[i] = degToRad(f.initial_climb_deg + f.initial_climb_sigma_deg * rng_.gaussian());
         particles_.speed[i] = std::max(0.0, f.initial_speed_mps + f.initial_speed_sigma_mps * rng_.gaussian());
+        particles_.roll_offset[i] =
+            std::clamp(attitude_sigma * rng_.gaussian(), -kMaxAttitudeOffsetRad, kMaxAttitudeOffsetRad);
+        particles_.pitch_offset[i] =
+            std::clamp(attitude_sigma * rng_.gaussian(), -kMaxAttitudeOffsetRad, kMaxAttitudeOffsetRad);
       }
       particles_.log_weight[i] = 0.0;
       particles_.weight[i] = 1.0 / particles_.size();
@@ -196,11 +200,8 @@ class LandingEstimator::Impl {
 
     const Eigen::Matrix3d r_runway_base = enuToRunwayRotation(config_.runway.azimuth_rad) *
                                           attitude.orientation_enu_base.toRotationMatrix();
-    YawPitchRoll imu_ypr = yawPitchRollFromRotation(r_runway_base);
+    const YawPitchRoll imu_ypr = yawPitchRollFromRotation(r_runway_base);
     const double imu_yaw = imu_ypr.yaw;
-    // The IMU's roll and pitch, corrected by what the refinement has learnt of their error.
-    imu_ypr.roll += roll_correction_;
-    imu_ypr.pitch += pitch_correction_;
     const double yaw_change = has_previous_yaw_ && imu_fresh ? wrapAngle(imu_yaw - previous_imu_yaw_) : 0.0;
     const double dt = last_frame_stamp_ >= 0.0 ? image.stamp - last_frame_stamp_ : 0.0;
 
@@ -237,7 +238,8 @@ class LandingEstimator::Impl {
             : particles_.temperatureForEss(config_.filter.acquisition_min_ess_ratio * particles_.size());
     const double ess = particles_.normalize(temperature);
     moments_ = particles_.moments(config_.filter.mode_radius_m);
-    const BeaconMatch match = beacons_.match(light_field_, moments_.position, moments_.yaw, config_.filter.match_radius_px);
+    const BeaconMatch match = beacons_.match(light_field_, moments_.position, moments_.yaw, moments_.attitude_offset,
+                                             config_.filter.match_radius_px);
     updateLifecycle(image.stamp, match, imu_timed_out);
     refine(image.stamp, imu_ypr, attitude.roll_pitch_variance, match);
     smooth(image.stamp);
@@ -272,14 +274,16 @@ class LandingEstimator::Impl {
     gate.radius_xy_m = 3.0 * std::sqrt(c(0, 0) + c(1, 1)) + 20.0;
     gate.radius_z_m = 3.0 * std::sqrt(c(2, 2)) + 5.0;
     gate.radius_yaw_rad = 3.0 * std::sqrt(c(3, 3)) + degToRad(2.0);
-    hypotheses_.generate(ideal_lights_, attitude.roll, attitude.pitch, gate, beacons_, light_field_, lp,
+    hypotheses_.generate(ideal_lights_, attitude.roll + cloud.attitude_offset.x(),
+                         attitude.pitch + cloud.attitude_offset.y(), gate, beacons_, light_field_, lp,
                          &hypothesis_list_);
     // Only hypotheses that explain the frame as well as a usable estimate would may seed
     // particles: two stray lights (a glint, the sun) imply a pose too.
     hypothesis_list_.erase(std::remove_if(hypothesis_list_.begin(), hypothesis_list_.end(),
                                           [&](const PoseHypothesis& h) {
-                                            const BeaconMatch m = beacons_.match(light_field_, h.position, h.yaw,
-                                                                                 f.match_radius_px);
+                                            const BeaconMatch m = beacons_.match(
+                                                light_field_, h.position, h.yaw, cloud.attitude_offset,
+                                                f.match_radius_px);
                                             return !isUsable(m);
                                           }),
                            hypothesis_list_.end());
@@ -314,17 +318,18 @@ class LandingEstimator::Impl {
     }
   }
 
-  /*! Polishes the estimate on the associated beacons and learns the IMU's attitude error. */
+  /*! Polishes the estimate on the associated beacons, the attitude included. */
   void refine(double stamp, const YawPitchRoll& attitude, double roll_pitch_variance, const BeaconMatch& match) {
     const FilterConfig& f = config_.filter;
     refinement_ = RefinementResult();
     if (!f.refine || state_ != EstimatorState::kTracking || match.matched < f.min_matched_beacons) return;
     PoseVector prior;
-    prior << moments_.position, moments_.yaw, attitude.pitch, attitude.roll;
+    prior << moments_.position, moments_.yaw, attitude.pitch + moments_.attitude_offset.y(),
+        attitude.roll + moments_.attitude_offset.x();
     PoseMatrix covariance = PoseMatrix::Zero();
     covariance.topLeftCorner<4, 4>() = f.refine_prior_inflation * moments_.pose_covariance;
-    const double attitude_variance = std::pow(degToRad(f.attitude_sigma_deg), 2) + roll_pitch_variance;
-    covariance(4, 4) = covariance(5, 5) = attitude_variance;
+    covariance(4, 4) = f.refine_prior_inflation * moments_.attitude_offset_covariance(1, 1) + roll_pitch_variance;
+    covariance(5, 5) = f.refine_prior_inflation * moments_.attitude_offset_covariance(0, 0) + roll_pitch_variance;
     covariance.diagonal().array() += 1e-8;  // a collapsed cloud must not make the prior singular
     const bool fresh_range = has_range_ && std::abs(stamp - range_.stamp) <= f.altimeter_max_age_s;
     PoseRefiner::Options options;
@@ -333,14 +338,6 @@ class LandingEstimator::Impl {
     options.min_associated = f.min_matched_beacons;
     refinement_ = refiner_.refine(prior, covariance, light_field_, ideal_lights_, fresh_range ? &range_ : nullptr,
                                   f.altimeter_sigma_m, options);
-    if (!refinement_.converged) return;
-    // The correction is the refined attitude minus the IMU's raw one, low-passed: per frame it is
-    // noisy, its slow part is the IMU's error.
-    const double max_correction = 3.0 * degToRad(f.attitude_sigma_deg);
-    roll_correction_ = std::clamp(roll_correction_ + f.attitude_bias_gain * (refinement_.pose(5) - attitude.roll),
-                                  -max_correction, max_correction);
-    pitch_correction_ = std::clamp(pitch_correction_ + f.attitude_bias_gain * (refinement_.pose(4) - attitude.pitch),
-                                   -max_correction, max_correction);
   }
 
   static PositionSmootherOptions smootherOptions(const FilterConfig& f) {
@@ -432,14 +429,17 @@ class LandingEstimator::Impl {
       if (config_.filter.smooth_position) r->pose.position = smoother_.position();
     } else {
       r->pose.position = moments_.position;
-      r->pose.orientation =
-          Eigen::Quaterniond(rotationFromYawPitchRoll(moments_.yaw, attitude.pitch, attitude.roll));
+      const Eigen::Vector2d& offset = moments_.attitude_offset;
+      r->pose.orientation = Eigen::Quaterniond(
+          rotationFromYawPitchRoll(moments_.yaw, attitude.pitch + offset.y(), attitude.roll + offset.x()));
       const Eigen::Matrix4d& c4 = moments_.pose_covariance;  // x y z yaw
       cov.topLeftCorner<3, 3>() = c4.topLeftCorner<3, 3>();
       cov.block<3, 1>(0, 5) = c4.block<3, 1>(0, 3);
       cov.block<1, 3>(5, 0) = c4.block<1, 3>(3, 0);
       cov(5, 5) = c4(3, 3);
-      cov(3, 3) = cov(4, 4) = roll_pitch_variance;
+      cov(3, 3) = moments_.attitude_offset_covariance(0, 0) + roll_pitch_variance;
+      cov(4, 4) = moments_.attitude_offset_covariance(1, 1) + roll_pitch_variance;
+      cov(3, 4) = cov(4, 3) = moments_.attitude_offset_covariance(0, 1);
     }
     r->velocity_runway = moments_.velocity;
     r->velocity_covariance = moments_.velocity_covariance;
@@ -499,7 +499,6 @@ class LandingEstimator::Impl {
   PoseRefiner refiner_;
   RefinementResult refinement_;
   PositionSmoother smoother_;
-  double roll_correction_ = 0.0, pitch_correction_ = 0.0;
   RangeSample range_;
   MagneticSample magnetic_;
   bool has_range_ = false, has_magnetic_ = false;

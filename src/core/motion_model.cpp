@@ -11,6 +11,7 @@ namespace {
 // A fixed-wing on final never climbs or dives steeper than this; bounding the random walk keeps
 // particles out of impossible corners of the state space.
 constexpr double kMaxClimbRad = degToRad(30.0);
+
 }  // namespace
 
 void MotionModel::predict(double dt, double yaw_change, double noise_scale, ParticleSet* p,
@@ -22,6 +23,7 @@ void MotionModel::predict(double dt, double yaw_change, double noise_scale, Part
   const double climb_sigma = degToRad(config_.climb_noise_deg) * sqrt_dt;
   const double speed_sigma = config_.speed_noise_mps * sqrt_dt;
   const double position_sigma = config_.position_noise_m * sqrt_dt;
+  const double offset_sigma = degToRad(config_.attitude_offset_noise_deg) * sqrt_dt;
   const int n = p->size();
   for (int i = 0; i < n; ++i) {
     // Locals, not re-reads of the arrays: the compiler then fuses each sin/cos pair into one
@@ -37,24 +39,34 @@ void MotionModel::predict(double dt, double yaw_change, double noise_scale, Part
     p->x[i] += horizontal * std::cos(track) + position_sigma * rng->gaussian();
     p->y[i] += horizontal * std::sin(track) + position_sigma * rng->gaussian();
     p->z[i] += speed * std::sin(climb) * dt + position_sigma * rng->gaussian();
+    p->roll_offset[i] = std::clamp(p->roll_offset[i] + offset_sigma * rng->gaussian(), -kMaxAttitudeOffsetRad,
+                                   kMaxAttitudeOffsetRad);
+    p->pitch_offset[i] = std::clamp(p->pitch_offset[i] + offset_sigma * rng->gaussian(), -kMaxAttitudeOffsetRad,
+                                    kMaxAttitudeOffsetRad);
   }
 }
 
 void MotionModel::roughen(const CloudMoments& m, ParticleSet* p, FastRandom* rng) const {
   const double k = config_.roughening;
   if (!(k > 0.0)) return;
-  // N^(-1/d) with d = 7 state dimensions.
-  const double scale = k * std::pow(static_cast<double>(p->size()), -1.0 / 7.0);
+  // N^(-1/d) with d = 9 state dimensions.
+  const double scale = k * std::pow(static_cast<double>(p->size()), -1.0 / 9.0);
   const double sx = scale * std::sqrt(m.pose_covariance(0, 0));
   const double sy = scale * std::sqrt(m.pose_covariance(1, 1));
   const double sz = scale * std::sqrt(m.pose_covariance(2, 2));
   const double syaw = scale * std::sqrt(m.pose_covariance(3, 3));
+  const double sroll = scale * std::sqrt(m.attitude_offset_covariance(0, 0));
+  const double spitch = scale * std::sqrt(m.attitude_offset_covariance(1, 1));
   const int n = p->size();
   for (int i = 0; i < n; ++i) {
     p->x[i] += sx * rng->gaussian();
     p->y[i] += sy * rng->gaussian();
     p->z[i] += sz * rng->gaussian();
     p->yaw[i] = wrapAngle(p->yaw[i] + syaw * rng->gaussian());
+    p->roll_offset[i] = std::clamp(p->roll_offset[i] + sroll * rng->gaussian(), -kMaxAttitudeOffsetRad,
+                                   kMaxAttitudeOffsetRad);
+    p->pitch_offset[i] = std::clamp(p->pitch_offset[i] + spitch * rng->gaussian(), -kMaxAttitudeOffsetRad,
+                                    kMaxAttitudeOffsetRad);
   }
 }
 

@@ -9,7 +9,8 @@
 namespace beacon_landing {
 
 void ParticleSet::resize(int count) {
-  for (auto* v : {&x, &y, &z, &yaw, &track, &climb, &speed, &log_weight}) v->assign(count, 0.0);
+  for (auto* v : {&x, &y, &z, &yaw, &track, &climb, &speed, &roll_offset, &pitch_offset, &log_weight})
+    v->assign(count, 0.0);
   weight.assign(count, count > 0 ? 1.0 / count : 0.0);
   for (auto& s : scratch_) s.assign(count, 0.0);
   candidate_weight_.assign(count, 0.0);
@@ -74,7 +75,7 @@ void ParticleSet::resampleSystematic(FastRandom* rng) {
     picks_[i] = source;
     target += step;
   }
-  std::vector<double>* state[kStateFields] = {&x, &y, &z, &yaw, &track, &climb, &speed};
+  std::vector<double>* state[kStateFields] = {&x, &y, &z, &yaw, &track, &climb, &speed, &roll_offset, &pitch_offset};
   for (int f = 0; f < kStateFields; ++f) {
     const std::vector<double>& from = *state[f];
     std::vector<double>& to = scratch_[f];
@@ -123,11 +124,13 @@ CloudMoments ParticleSet::moments(double mode_radius_m) const {
     sin_sum += w[i] * std::sin(a);
     cos_sum += w[i] * std::cos(a);
     m.position += w[i] * Eigen::Vector3d(x[i], y[i], z[i]);
+    m.attitude_offset += w[i] * Eigen::Vector2d(roll_offset[i], pitch_offset[i]);
     m.velocity += w[i] * Eigen::Vector3d(velocity_x_[i], velocity_y_[i], velocity_z_[i]);
   }
   m.yaw = std::atan2(sin_sum, cos_sum);
   Eigen::Matrix4d pose_cov = Eigen::Matrix4d::Zero();
   Eigen::Matrix3d vel_cov = Eigen::Matrix3d::Zero();
+  Eigen::Matrix2d offset_cov = Eigen::Matrix2d::Zero();
   for (int i = 0; i < n; ++i) {
     if (w[i] == 0.0) continue;
     // Yaw deviations are taken on the circle so a cloud straddling +-pi is not torn apart.
@@ -138,9 +141,12 @@ CloudMoments ParticleSet::moments(double mode_radius_m) const {
     pose_cov.noalias() += w[i] * d * d.transpose();
     const Eigen::Vector3d dv = Eigen::Vector3d(velocity_x_[i], velocity_y_[i], velocity_z_[i]) - m.velocity;
     vel_cov.noalias() += w[i] * dv * dv.transpose();
+    const Eigen::Vector2d da = Eigen::Vector2d(roll_offset[i], pitch_offset[i]) - m.attitude_offset;
+    offset_cov.noalias() += w[i] * da * da.transpose();
   }
   m.pose_covariance = pose_cov;
   m.velocity_covariance = vel_cov;
+  m.attitude_offset_covariance = offset_cov;
   return m;
 }
 

@@ -81,6 +81,9 @@ void PoseHypothesisGenerator::generate(const std::vector<Eigen::Vector2d>& light
     candidates_.y[k] = raw[k].position.y();
     candidates_.z[k] = raw[k].position.z();
     candidates_.yaw[k] = raw[k].yaw;
+    // Scored at the attitude the rays were cast with.
+    candidates_.roll_offset[k] = roll - likelihood.roll();
+    candidates_.pitch_offset[k] = pitch - likelihood.pitch();
   }
   likelihood.accumulate(field, parameters, &candidates_);
   for (size_t k = 0; k < raw.size(); ++k) raw[k].log_likelihood = candidates_.log_weight[k];

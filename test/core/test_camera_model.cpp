@@ -89,7 +89,7 @@ TEST(BeaconLikelihood, HomographyMatchesFullProjection) {
   likelihood.prepare(camera, base_to_camera, pose.roll, pose.pitch);
   std::vector<Eigen::Vector2d> ideal;
   std::vector<bool> visible;
-  likelihood.project(pose.position, pose.yaw, &ideal, &visible);
+  likelihood.project(pose.position, pose.yaw, Eigen::Vector2d::Zero(), &ideal, &visible);
   Eigen::Isometry3d runway_base = Eigen::Isometry3d::Identity();
   runway_base.linear() = pose.rotation();
   runway_base.translation() = pose.position;

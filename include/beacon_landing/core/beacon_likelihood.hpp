@@ -41,35 +41,42 @@ class BeaconLikelihood {
  public:
   void setBeacons(const std::vector<Eigen::Vector2d>& beacons);
 
-  /*! Per frame: the parts of the projection that all particles share (roll and pitch come
-   *  from the IMU, so only yaw and position differ between particles). */
+  /*! Per frame: the parts of the projection that all particles share, at the IMU's roll and
+   *  pitch; each particle adds its own attitude offsets to them. */
   void prepare(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera, double roll,
                double pitch);
+  double roll() const { return roll_; }
+  double pitch() const { return pitch_; }
 
   /*! Adds the beacon log-likelihood of every particle to its log weight. */
   void accumulate(const NearestLightField& field, const LikelihoodParameters& parameters,
                   ParticleSet* particles) const;
 
-  /*! Scores one pose (the estimate): visible beacons, and those within \p match_radius_px. */
+  /*! Scores one pose (the estimate): visible beacons, and those within \p match_radius_px.
+   *  \p attitude_offset (roll, pitch) is added to the prepared attitude, as for a particle. */
   BeaconMatch match(const NearestLightField& field, const Eigen::Vector3d& position, double yaw,
-                    double match_radius_px) const;
+                    const Eigen::Vector2d& attitude_offset, double match_radius_px) const;
 
   /*! Ideal-pixel projections of the beacons seen from a pose; false entries in \p visible are
    *  behind the camera or outside the image. */
-  void project(const Eigen::Vector3d& position, double yaw, std::vector<Eigen::Vector2d>* ideal,
-               std::vector<bool>* visible) const;
+  void project(const Eigen::Vector3d& position, double yaw, const Eigen::Vector2d& attitude_offset,
+               std::vector<Eigen::Vector2d>* ideal, std::vector<bool>* visible) const;
 
  private:
   /*! Rows of the homography for a particle: h = H * (bx, by, 1). */
-  Eigen::Matrix3d homography(double x, double y, double z, double yaw) const;
+  Eigen::Matrix3d homography(double x, double y, double z, double yaw, double roll_offset,
+                             double pitch_offset) const;
 
   std::vector<Eigen::Vector2d> beacons_;
   std::vector<double> beacon_x_, beacon_y_;  // the beacons again, one array per coordinate
   // Per-particle scratch of accumulate(), one entry per beacon.
   mutable std::vector<double> depth_, ideal_u_, ideal_v_, distance_sq_, cost_;
   const CameraModel* camera_ = nullptr;
-  Eigen::Matrix3d k_times_m_ = Eigen::Matrix3d::Identity();  // K * R_bc^T * R_pr^T
-  Eigen::Vector3d camera_offset_ = Eigen::Vector3d::Zero();   // R_pr * t_bc
+  // The body's rotation is Ry(pitch) * E * Rx(roll), E = Ry(pitch offset) * Rx(roll offset).
+  double roll_ = 0.0, pitch_ = 0.0;
+  Eigen::Matrix3d k_camera_roll_ = Eigen::Matrix3d::Identity();  // K * R_bc^T * Rx(roll)^T
+  Eigen::Matrix3d pitch_t_ = Eigen::Matrix3d::Identity();        // Ry(pitch)^T
+  Eigen::Vector3d k_camera_offset_ = Eigen::Vector3d::Zero();    // K * R_bc^T * t_bc
   // Reused by match() so that scoring the estimate does not allocate per frame.
   mutable std::vector<Eigen::Vector2d> match_ideal_;
   mutable std::vector<bool> match_visible_;

@@ -3,7 +3,8 @@
  *  The paper's prediction step: the IMU's yaw change (plus noise) turns each particle, and its
  *  position moves along its own movement direction at its own speed (eq. 2). Movement azimuth,
  *  movement pitch and speed are random walks; the movement azimuth also follows the heading
- *  change, so a crab angle (heading minus track) persists through turns.
+ *  change, so a crab angle (heading minus track) persists through turns. The IMU's roll and
+ *  pitch errors are slow random walks.
  */
 
 #include "beacon_landing/core/estimator_config.hpp"

@@ -1,7 +1,15 @@
 #pragma once
 /*! \file particle_set.hpp
- *  The particles of the paper's state (position, azimuth, movement azimuth and pitch, speed) in
- *  structure-of-arrays form, so that the per-frame loops stream through memory and vectorise.
+ *  The particles of the paper's state (position, azimuth, movement azimuth and pitch, speed) plus
+ *  the error of the IMU's roll and pitch, in structure-of-arrays form, so that the per-frame loops
+ *  stream through memory and vectorise.
+ *
+ *  Why the attitude error is a state: a constant IMU pitch error of 0.3 deg moves every beacon
+ *  by 5 px, while 25 m along the runway at 700 m moves them by 1-2 px. Taken as exact, the IMU's
+ *  attitude drags the cloud tens of metres along the runway, and from there into the alias one
+ *  beacon spacing on. The lights themselves tell pitch (a common shift) from distance (a change
+ *  of the pattern's scale), so each particle carries its own offsets and the likelihood sorts
+ *  them out.
  *  Weights live in log space until normalise(), which subtracts the maximum (amcl's lesson).
  */
 
@@ -9,8 +17,13 @@
 #include <vector>
 
 #include "beacon_landing/core/fast_random.hpp"
+#include "beacon_landing/core/geometry.hpp"
 
 namespace beacon_landing {
+
+/*! Bound of the attitude offsets: an attitude solution off by more than this is broken, not
+ *  biased; the bound also keeps the likelihood's small-angle series exact to 1e-7. */
+constexpr double kMaxAttitudeOffsetRad = degToRad(5.0);
 
 /*! Weighted mean and covariance of the cloud; yaw and track use circular statistics. */
 struct CloudMoments {
@@ -19,6 +32,9 @@ struct CloudMoments {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // runway frame
   /*! Covariance of (x, y, z, yaw). */
   Eigen::Matrix4d pose_covariance = Eigen::Matrix4d::Identity();
+  /*! Mean and covariance of the IMU attitude error (roll offset, pitch offset), rad. */
+  Eigen::Vector2d attitude_offset = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d attitude_offset_covariance = Eigen::Matrix2d::Identity();
   Eigen::Matrix3d velocity_covariance = Eigen::Matrix3d::Identity();
   /*! Weight of the particles the moments were taken over (1 for the whole cloud). */
   double mode_mass = 1.0;
@@ -52,6 +68,7 @@ class ParticleSet {
   std::vector<double> track;     // azimuth of the movement direction, rad
   std::vector<double> climb;     // pitch of the movement direction (flight-path angle), rad, up positive
   std::vector<double> speed;     // ground speed, m/s
+  std::vector<double> roll_offset, pitch_offset;  // added to the IMU's roll and pitch, rad
   std::vector<double> log_weight;  // accumulated by the likelihoods, reset by normalize()
   std::vector<double> weight;      // normalised, valid after normalize()
 
@@ -59,7 +76,7 @@ class ParticleSet {
   /*! Normalised weights of the update at \p temperature, into \p out; returns their ESS. */
   double essAt(double temperature, std::vector<double>* out) const;
 
-  static constexpr int kStateFields = 7;
+  static constexpr int kStateFields = 9;
   mutable std::vector<double> candidate_weight_;
   mutable std::vector<double> velocity_x_, velocity_y_, velocity_z_;  // scratch of moments()
   std::vector<double> scratch_[kStateFields];
