@@ -107,8 +107,9 @@ filter:
   # Gauss-Newton refinement of the estimate.
   refine: true              # default true. Polishes the estimate on the associated beacons.
   # The IMU's roll and pitch error is part of each particle's state (see particle_set.hpp).
-  attitude_sigma_deg: 0.5   # default 0.5 deg. Prior sigma of that error, each axis.
-  attitude_offset_noise_deg: 0.05  # default 0.05 deg per sqrt(s), random walk of that error.
+  attitude_sigma_deg: 0.5   # default 0.5 deg. Sigma of that error, each axis.
+  attitude_offset_time_constant_s: 60.0  # default 60 s. Correlation time of that error (it wanders
+                            # by attitude_sigma_deg over about this time, never beyond 5 deg).
   centroid_sigma_px: 0.3    # default 0.3 px. Detector centroid noise assumed by the refinement.
   refine_prior_inflation: 4.0    # default 4. Scale of the particle covariance used as its prior.
   smooth_position: true     # default true. Publish a Kalman filter over the refined positions,

@@ -23,7 +23,12 @@ void MotionModel::predict(double dt, double yaw_change, double noise_scale, Part
   const double climb_sigma = degToRad(config_.climb_noise_deg) * sqrt_dt;
   const double speed_sigma = config_.speed_noise_mps * sqrt_dt;
   const double position_sigma = config_.position_noise_m * sqrt_dt;
-  const double offset_sigma = degToRad(config_.attitude_offset_noise_deg) * sqrt_dt;
+  // The attitude offsets are Ornstein-Uhlenbeck processes: an IMU's roll/pitch error wanders
+  // slowly but stays bounded, and without lights to tell it, the cloud's offsets drift back to
+  // the prior instead of taking up whatever the clutter suggests.
+  const double offset_decay = std::exp(-dt / config_.attitude_offset_time_constant_s);
+  const double offset_sigma =
+      degToRad(config_.attitude_sigma_deg) * std::sqrt(1.0 - offset_decay * offset_decay) * noise_scale;
   const int n = p->size();
   for (int i = 0; i < n; ++i) {
     // Locals, not re-reads of the arrays: the compiler then fuses each sin/cos pair into one
@@ -39,10 +44,10 @@ void MotionModel::predict(double dt, double yaw_change, double noise_scale, Part
     p->x[i] += horizontal * std::cos(track) + position_sigma * rng->gaussian();
     p->y[i] += horizontal * std::sin(track) + position_sigma * rng->gaussian();
     p->z[i] += speed * std::sin(climb) * dt + position_sigma * rng->gaussian();
-    p->roll_offset[i] = std::clamp(p->roll_offset[i] + offset_sigma * rng->gaussian(), -kMaxAttitudeOffsetRad,
-                                   kMaxAttitudeOffsetRad);
-    p->pitch_offset[i] = std::clamp(p->pitch_offset[i] + offset_sigma * rng->gaussian(), -kMaxAttitudeOffsetRad,
-                                    kMaxAttitudeOffsetRad);
+    p->roll_offset[i] = std::clamp(offset_decay * p->roll_offset[i] + offset_sigma * rng->gaussian(),
+                                   -kMaxAttitudeOffsetRad, kMaxAttitudeOffsetRad);
+    p->pitch_offset[i] = std::clamp(offset_decay * p->pitch_offset[i] + offset_sigma * rng->gaussian(),
+                                    -kMaxAttitudeOffsetRad, kMaxAttitudeOffsetRad);
   }
 }
 

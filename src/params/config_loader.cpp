@@ -148,7 +148,7 @@ void loadFilter(KeyLoader& keys, FilterConfig* c) {
   keys.number("filter/imu_timeout_s", &c->imu_timeout_s);
   keys.flag("filter/refine", &c->refine);
   keys.number("filter/attitude_sigma_deg", &c->attitude_sigma_deg);
-  keys.number("filter/attitude_offset_noise_deg", &c->attitude_offset_noise_deg);
+  keys.number("filter/attitude_offset_time_constant_s", &c->attitude_offset_time_constant_s);
   keys.number("filter/centroid_sigma_px", &c->centroid_sigma_px);
   keys.number("filter/refine_prior_inflation", &c->refine_prior_inflation);
   keys.flag("filter/smooth_position", &c->smooth_position);

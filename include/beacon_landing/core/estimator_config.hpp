@@ -63,8 +63,8 @@ struct FilterConfig {
   double lost_spread_growth = 2.0;    // filter/lost_spread_growth: re-seed spread, multiple of the last sigma
   double imu_timeout_s = 1.0;         // filter/imu_timeout_s: coast without IMU this long, then LOST
   bool refine = true;                 // filter/refine: Gauss-Newton polish of the estimate on the associated beacons
-  double attitude_sigma_deg = 0.5;    // filter/attitude_sigma_deg: prior sigma of the IMU's roll/pitch error (a particle state)
-  double attitude_offset_noise_deg = 0.05;  // filter/attitude_offset_noise_deg: its random walk, per sqrt(s)
+  double attitude_sigma_deg = 0.5;    // filter/attitude_sigma_deg: sigma of the IMU's roll/pitch error (a particle state)
+  double attitude_offset_time_constant_s = 60.0;  // filter/attitude_offset_time_constant_s: its correlation time
   double centroid_sigma_px = 0.3;     // filter/centroid_sigma_px: detector centroid noise for the refinement
   bool smooth_position = true;        // filter/smooth_position: Kalman filter over the refined positions (position_smoother.hpp)
   double smoother_diffusion_m2ps = 0.5;  // filter/smoother_diffusion_m2ps: its random walk beyond the cloud's velocity

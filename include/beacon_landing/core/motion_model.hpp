@@ -4,7 +4,7 @@
  *  position moves along its own movement direction at its own speed (eq. 2). Movement azimuth,
  *  movement pitch and speed are random walks; the movement azimuth also follows the heading
  *  change, so a crab angle (heading minus track) persists through turns. The IMU's roll and
- *  pitch errors are slow random walks.
+ *  pitch errors are slow mean-reverting (Ornstein-Uhlenbeck) processes.
  */
 
 #include "beacon_landing/core/estimator_config.hpp"
