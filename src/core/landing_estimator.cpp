@@ -427,6 +427,17 @@ class LandingEstimator::Impl {
       // errors are correlated over seconds (the IMU's attitude error, gusts), so the smoother's
       // own covariance, which takes them as independent, would be several times too small.
       if (config_.filter.smooth_position) r->pose.position = smoother_.position();
+      // The fix is only as sure as the cloud it was polished from: fresh from acquisition the
+      // cloud still spreads over metres that a fix of a dozen lights claims to know to decimetres.
+      const int cloud_axes[4] = {0, 1, 2, 3}, ros_axes[4] = {0, 1, 2, 5};  // x y z yaw
+      for (int k = 0; k < 4; ++k) {
+        const double cloud_variance = moments_.pose_covariance(cloud_axes[k], cloud_axes[k]);
+        const int a = ros_axes[k];
+        if (!(cloud_variance > cov(a, a))) continue;
+        const double scale = std::sqrt(cloud_variance / std::max(cov(a, a), 1e-12));
+        cov.row(a) *= scale;
+        cov.col(a) *= scale;
+      }
     } else {
       r->pose.position = moments_.position;
       const Eigen::Vector2d& offset = moments_.attitude_offset;
