@@ -328,8 +328,8 @@ class LandingEstimator::Impl {
         attitude.roll + moments_.attitude_offset.x();
     PoseMatrix covariance = PoseMatrix::Zero();
     covariance.topLeftCorner<4, 4>() = f.refine_prior_inflation * moments_.pose_covariance;
-    covariance(4, 4) = f.refine_prior_inflation * moments_.attitude_offset_covariance(1, 1) + roll_pitch_variance;
-    covariance(5, 5) = f.refine_prior_inflation * moments_.attitude_offset_covariance(0, 0) + roll_pitch_variance;
+    covariance(4, 4) = moments_.attitude_offset_covariance(1, 1) + roll_pitch_variance;
+    covariance(5, 5) = moments_.attitude_offset_covariance(0, 0) + roll_pitch_variance;
     covariance.diagonal().array() += 1e-8;  // a collapsed cloud must not make the prior singular
     const bool fresh_range = has_range_ && std::abs(stamp - range_.stamp) <= f.altimeter_max_age_s;
     PoseRefiner::Options options;

@@ -79,17 +79,20 @@ TEST(CameraModel, RejectsUncalibratedAndWrongDistortion) {
   EXPECT_EQ(model, DistortionModel::kRationalPolynomial);
 }
 
-TEST(BeaconLikelihood, HomographyMatchesFullProjection) {
+TEST(BeaconLikelihood, HomographyWithAttitudeOffsetsMatchesFullProjection) {
   const CameraModel camera = test::makeCamera(true);
   const Eigen::Isometry3d base_to_camera = test::makeBaseToCamera();
   const RunwayModel runway = test::makeRunway();
   BeaconLikelihood likelihood;
   likelihood.setBeacons(runway.beacons);
   const test::TruthPose pose = test::approachPose(3.0);
-  likelihood.prepare(camera, base_to_camera, pose.roll, pose.pitch);
+  // A particle's attitude offsets add to the prepared roll and pitch: prepared 1.5 deg of roll
+  // and 2 deg of pitch off the truth, the offsets must bring the projection back onto it.
+  const Eigen::Vector2d offset(degToRad(1.5), degToRad(-2.0));
+  likelihood.prepare(camera, base_to_camera, pose.roll - offset.x(), pose.pitch - offset.y());
   std::vector<Eigen::Vector2d> ideal;
   std::vector<bool> visible;
-  likelihood.project(pose.position, pose.yaw, Eigen::Vector2d::Zero(), &ideal, &visible);
+  likelihood.project(pose.position, pose.yaw, offset, &ideal, &visible);
   Eigen::Isometry3d runway_base = Eigen::Isometry3d::Identity();
   runway_base.linear() = pose.rotation();
   runway_base.translation() = pose.position;

@@ -32,7 +32,9 @@ TEST_F(PipelineTest, ProcessesEveryFrameOfAConsistentApproach) {
   EXPECT_LT(std::abs(error.z()), 5.0) << error.transpose();
   const YawPitchRoll attitude = yawPitchRollFromRotation(result_.pose.orientation.toRotationMatrix());
   EXPECT_LT(std::abs(radToDeg(attitude.yaw)), 2.0);
-  EXPECT_LT(std::abs(radToDeg(attitude.roll)), 0.5);
+  // Roll is the one the lights tell least this far out (both rows are near the image centre),
+  // and the filter admits filter/attitude_sigma_deg of IMU error: within a degree.
+  EXPECT_LT(std::abs(radToDeg(attitude.roll)), 1.0);
   EXPECT_LT(std::abs(radToDeg(attitude.pitch)), 0.5);
   EXPECT_EQ(result_.state, EstimatorState::kTracking);
 }
