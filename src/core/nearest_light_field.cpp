@@ -80,6 +80,28 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
       *hole = moving;
     }
   }
+  // The same lists in blocks of four; padding lights sit so far away that they never win.
+  block_start_.assign(cells + 1, 0);
+  for (size_t c = 0; c < cells; ++c) {
+    const int count = cell_start_[c + 1] - cell_start_[c];
+    block_start_[c + 1] = block_start_[c] + (count + kBlockLights - 1) / kBlockLights;
+  }
+  constexpr double kNeverNearest = 1e150;  // squared it is still finite and above any cap
+  blocks_.resize(static_cast<size_t>(block_start_[cells]));
+  for (size_t c = 0; c < cells; ++c) {
+    const CellLight* first = cell_lights_.data() + cell_start_[c];
+    const int count = cell_start_[c + 1] - cell_start_[c];
+    for (int k = 0; k < count; k += kBlockLights) {
+      LightBlock& block = blocks_[static_cast<size_t>(block_start_[c] + k / kBlockLights)];
+      block.first_near_sq = first[k].near_sq;
+      for (int j = 0; j < kBlockLights; ++j) {
+        const bool real = k + j < count;
+        block.u[j] = real ? first[k + j].u : kNeverNearest;
+        block.v[j] = real ? first[k + j].v : kNeverNearest;
+        block.index[j] = real ? first[k + j].index : -1;
+      }
+    }
+  }
 }
 
 }  // namespace beacon_landing

@@ -3,11 +3,13 @@
  *  The paper's distance transform, computed exactly but only where it is read: for any point,
  *  the distance to the nearest detected light, saturated at a cap. A coarse grid stores, per
  *  cell, the few lights that can be nearest to some point of the cell, sorted by their distance
- *  to the cell, so a query costs a cell lookup and the distances until no later light can win,
+ *  to the cell, so a query costs a cell lookup and the distances (four at a time) until no
+ *  later light can win,
  *  and building it costs O(lights x cells within the cap) instead of a pass over every pixel.
  */
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -32,16 +34,25 @@ class NearestLightField {
     const int cell = static_cast<int>(fv) * cols_ + static_cast<int>(fu);
     double best = cap_sq_;
     int best_index = -1;
-    const CellLight* const end = cell_lights_.data() + cell_start_[cell + 1];
-    for (const CellLight* c = cell_lights_.data() + cell_start_[cell]; c < end; ++c) {
-      // Sorted by the distance to the cell: no later light can come nearer than this one's bound.
-      if (c->near_sq >= best) break;
-      const double du = c->u - u, dv = c->v - v;
-      const double d2 = du * du + dv * dv;
-      // Selects, not a branch: which light wins is data-dependent and would mispredict.
-      const bool nearer = d2 < best;
-      best = nearer ? d2 : best;
-      best_index = nearer ? c->index : best_index;
+    const LightBlock* const end = blocks_.data() + block_start_[cell + 1];
+    for (const LightBlock* b = blocks_.data() + block_start_[cell]; b < end; ++b) {
+      // Sorted by the distance to the cell: no light of this block or a later one can come
+      // nearer than the block's first bound. Within a block all four distances are taken
+      // without a branch (the compiler vectorises them), so the exit mispredicts once per
+      // query, not once per light.
+      if (b->first_near_sq >= best) break;
+      double d2[kBlockLights];
+      for (int k = 0; k < kBlockLights; ++k) {
+        const double du = b->u[k] - u, dv = b->v[k] - v;
+        d2[k] = du * du + dv * dv;
+      }
+      for (int k = 0; k < kBlockLights; ++k) {
+        // Masks, not a branch (which the compiler makes of a plain select): which light wins
+        // is data-dependent and would mispredict.
+        const int nearer = -static_cast<int>(d2[k] < best);
+        best = std::min(best, d2[k]);
+        best_index = (b->index[k] & nearer) | (best_index & ~nearer);
+      }
     }
     *index = best_index;
     return best;
@@ -60,14 +71,25 @@ class NearestLightField {
   int cols_ = 0, rows_ = 0;
   std::vector<Eigen::Vector2d> lights_;
   std::vector<double> bound_sq_;   // per cell: squared upper bound of the nearest distance
-  /*! A light that can be nearest somewhere in a cell, stored inline so that a query reads one
-   *  contiguous run; near_sq is its squared distance to the cell's rectangle. */
+  /*! A light that can be nearest somewhere in a cell; near_sq is its squared distance to the
+   *  cell's rectangle. */
   struct CellLight {
     double u, v, near_sq;
     int index;
   };
-  std::vector<int> cell_start_;    // CSR offsets into cell_lights_, cols * rows + 1 entries
+  static constexpr int kBlockLights = 4;
+  /*! Four consecutive lights of a cell's list, coordinates side by side so that a query takes
+   *  their distances in one vectorised step. A list is padded to whole blocks with lights too
+   *  far away to ever win. */
+  struct LightBlock {
+    double u[kBlockLights], v[kBlockLights];
+    int index[kBlockLights];
+    double first_near_sq;
+  };
+  std::vector<int> cell_start_;         // CSR offsets into cell_lights_, cols * rows + 1 entries
   std::vector<CellLight> cell_lights_;  // per cell, nearest to the cell first
+  std::vector<int> block_start_;        // CSR offsets into blocks_, cols * rows + 1 entries
+  std::vector<LightBlock> blocks_;      // cell_lights_ regrouped in blocks, for the queries
   std::vector<int> fill_cursor_;
 };
 
