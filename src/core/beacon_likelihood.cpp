@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "beacon_landing/core/fast_sincos.hpp"
 #include "beacon_landing/core/geometry.hpp"
 
 namespace beacon_landing {
@@ -28,7 +29,8 @@ void BeaconLikelihood::prepare(const CameraModel& camera, const Eigen::Isometry3
 
 Eigen::Matrix3d BeaconLikelihood::homography(double x, double y, double z, double yaw) const {
   // Camera point of beacon b: K M Rz(-yaw) (b - T) - K M a, with b = (bx, by, 0).
-  const double c = std::cos(yaw), s = std::sin(yaw);
+  const SinCos yaw_sc = fastSinCos(yaw);
+  const double c = yaw_sc.cos, s = yaw_sc.sin;
   Eigen::Matrix3d g;
   g << c, s, -(c * x + s * y) - camera_offset_.x(),  //
       -s, c, (s * x - c * y) - camera_offset_.y(),   //

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "beacon_landing/core/fast_sincos.hpp"
 #include "beacon_landing/core/geometry.hpp"
 
 namespace beacon_landing {
@@ -24,8 +25,6 @@ void MotionModel::predict(double dt, double yaw_change, double noise_scale, Part
   const double position_sigma = config_.position_noise_m * sqrt_dt;
   const int n = p->size();
   for (int i = 0; i < n; ++i) {
-    // Locals, not re-reads of the arrays: the compiler then fuses each sin/cos pair into one
-    // sincos call (the arrays could alias as far as it knows).
     p->yaw[i] = wrapAngle(p->yaw[i] + yaw_change + yaw_sigma * rng->gaussian());
     const double track = wrapAngle(p->track[i] + yaw_change + track_sigma * rng->gaussian());
     const double climb = std::clamp(p->climb[i] + climb_sigma * rng->gaussian(), -kMaxClimbRad, kMaxClimbRad);
@@ -33,10 +32,11 @@ void MotionModel::predict(double dt, double yaw_change, double noise_scale, Part
     p->track[i] = track;
     p->climb[i] = climb;
     p->speed[i] = speed;
-    const double horizontal = speed * std::cos(climb) * dt;
-    p->x[i] += horizontal * std::cos(track) + position_sigma * rng->gaussian();
-    p->y[i] += horizontal * std::sin(track) + position_sigma * rng->gaussian();
-    p->z[i] += speed * std::sin(climb) * dt + position_sigma * rng->gaussian();
+    const SinCos climb_sc = fastSinCos(climb), track_sc = fastSinCos(track);
+    const double horizontal = speed * climb_sc.cos * dt;
+    p->x[i] += horizontal * track_sc.cos + position_sigma * rng->gaussian();
+    p->y[i] += horizontal * track_sc.sin + position_sigma * rng->gaussian();
+    p->z[i] += speed * climb_sc.sin * dt + position_sigma * rng->gaussian();
   }
 }
 

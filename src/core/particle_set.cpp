@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "beacon_landing/core/fast_sincos.hpp"
 #include "beacon_landing/core/geometry.hpp"
 
 namespace beacon_landing {
@@ -114,14 +115,13 @@ CloudMoments ParticleSet::moments(double mode_radius_m) const {
   double sin_sum = 0.0, cos_sum = 0.0;
   for (int i = 0; i < n; ++i) {
     if (w[i] == 0.0) continue;
-    // Locals so that each sin/cos pair becomes one sincos call.
-    const double c = climb[i], t = track[i], s = speed[i], a = yaw[i];
-    const double cc = std::cos(c);
-    velocity_x_[i] = s * cc * std::cos(t);
-    velocity_y_[i] = s * cc * std::sin(t);
-    velocity_z_[i] = s * std::sin(c);
-    sin_sum += w[i] * std::sin(a);
-    cos_sum += w[i] * std::cos(a);
+    const SinCos c = fastSinCos(climb[i]), t = fastSinCos(track[i]), a = fastSinCos(yaw[i]);
+    const double s = speed[i];
+    velocity_x_[i] = s * c.cos * t.cos;
+    velocity_y_[i] = s * c.cos * t.sin;
+    velocity_z_[i] = s * c.sin;
+    sin_sum += w[i] * a.sin;
+    cos_sum += w[i] * a.cos;
     m.position += w[i] * Eigen::Vector3d(x[i], y[i], z[i]);
     m.velocity += w[i] * Eigen::Vector3d(velocity_x_[i], velocity_y_[i], velocity_z_[i]);
   }

@@ -24,6 +24,7 @@ inline constexpr double radToDeg(double rad) { return rad * 180.0 / kPi; }
 
 /*! Wraps an angle to (-pi, pi]. */
 inline double wrapAngle(double a) {
+  if (a > -kPi && a <= kPi) return a;  // the common case, without fmod's cost
   a = std::fmod(a + kPi, 2.0 * kPi);
   if (a <= 0.0) a += 2.0 * kPi;
   return a - kPi;
