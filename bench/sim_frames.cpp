@@ -1,11 +1,11 @@
 #include "sim_frames.hpp"
 
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
 #include "beacon_landing/params/config_loader.hpp"
 #include "beacon_landing/params/yaml_parameter_reader.hpp"
+#include "beacon_landing/sim/core_samples.hpp"
 #include "beacon_landing/sim/estimator_params.hpp"
 #include "beacon_landing/sim/scenario.hpp"
 #include "beacon_landing/sim/simulation_run.hpp"
@@ -19,8 +19,8 @@ namespace {
   std::exit(2);
 }
 
-/*! Converts the simulator's readings to the core's samples the way message_adapters.cpp does
- *  (same frames, same validity rules), without ROS messages in between. */
+/*! Records the simulator's frames and its readings as the core's samples (sim/core_samples.hpp:
+ *  the conversions of message_adapters.cpp, without ROS messages in between). */
 class RecordingSink : public sim::SimulationSink {
  public:
   explicit RecordingSink(Recording* out) : out_(out) {}
@@ -49,27 +49,18 @@ class RecordingSink : public sim::SimulationSink {
   void onImu(double stamp, const sim::ImuReading& r) override {
     Event e;
     e.kind = Event::kImu;
-    e.imu.stamp = stamp;
-    e.imu.orientation_enu_base = (r.orientation_enu * base_from_imu_.inverse()).normalized();
-    e.imu.angular_velocity_base = base_from_imu_ * r.angular_velocity;
-    if (r.orientation_variance.x() > 0.0 || r.orientation_variance.y() > 0.0)
-      e.imu.roll_pitch_variance = 0.5 * (r.orientation_variance.x() + r.orientation_variance.y());
+    e.imu = sim::toImuSample(stamp, r, base_from_imu_);
     out_->events.push_back(e);
   }
   void onRange(double stamp, const sim::RangeReading& r) override {
-    if (!std::isfinite(r.range) || r.range < r.min_range || r.range > r.max_range) return;  // REP 117
     Event e;
     e.kind = Event::kRange;
-    e.range.stamp = stamp;
-    e.range.range = static_cast<float>(r.range);  // the message carries a float
-    e.range.base_to_sensor = base_from_altimeter_;
-    out_->events.push_back(e);
+    if (sim::toRangeSample(stamp, r, base_from_altimeter_, &e.range)) out_->events.push_back(e);
   }
   void onMagneticField(double stamp, const sim::MagneticReading& r) override {
     Event e;
     e.kind = Event::kMagnetic;
-    e.magnetic.stamp = stamp;
-    e.magnetic.field_base = base_from_magnetometer_ * r.field_t;
+    e.magnetic = sim::toMagneticSample(stamp, r, base_from_magnetometer_);
     out_->events.push_back(e);
   }
   void onGroundTruth(double, const sim::TrajectoryState& truth) override { truth_ = truth; }
