@@ -10,6 +10,20 @@ namespace {
 // build than they save per query.
 constexpr double kCellsPerCap = 4.0;
 constexpr double kMinCellPx = 4.0;
+// A query point may sit this far outside its fine cell by rounding of the cell arithmetic; the
+// sole-light test allows for it.
+constexpr double kFineMarginPx = 1e-6;
+
+/*! Squared distances from a point to the nearest and the farthest point of a rectangle. */
+void rectangleDistances(double px, double py, double x_lo, double y_lo, double x_hi, double y_hi,
+                        double* near_sq, double* far_sq) {
+  const double near_dx = std::max({x_lo - px, 0.0, px - x_hi});
+  const double near_dy = std::max({y_lo - py, 0.0, py - y_hi});
+  const double far_dx = std::max(std::abs(px - x_lo), std::abs(px - x_hi));
+  const double far_dy = std::max(std::abs(py - y_lo), std::abs(py - y_hi));
+  *near_sq = near_dx * near_dx + near_dy * near_dy;
+  *far_sq = far_dx * far_dx + far_dy * far_dy;
+}
 }  // namespace
 
 void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double u0, double v0,
@@ -24,6 +38,16 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
   rows_ = std::max(1, static_cast<int>(std::ceil(height / cell_)));
   lights_.assign(lights.begin(), lights.end());
   const size_t cells = static_cast<size_t>(cols_) * rows_;
+  fine_cols_ = cols_ * kFinePerCell;
+  fine_cell_ = cell_ / kFinePerCell;
+  memo_enabled_ = lights_.size() <= static_cast<size_t>(INT16_MAX);
+  const size_t fine_cells = cells * kFinePerCell * kFinePerCell;
+  // A new epoch invalidates every fine cell at once; when the counter wraps, the stale stamps
+  // are cleared so that none of them can pass for current.
+  if (++epoch_ == 0 || fine_.size() != fine_cells) {
+    fine_.assign(fine_cells, FineCell{0, kAmbiguous});
+    epoch_ = 1;
+  }
   bound_sq_.assign(cells, cap_sq_);
   cell_start_.assign(cells + 1, 0);
 
@@ -35,12 +59,9 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
     for (int gy = std::max(0, cy - reach); gy <= std::min(rows_ - 1, cy + reach); ++gy) {
       for (int gx = std::max(0, cx - reach); gx <= std::min(cols_ - 1, cx + reach); ++gx) {
         const double x_lo = u0_ + gx * cell_, y_lo = v0_ + gy * cell_;
-        const double near_dx = std::max({x_lo - p.x(), 0.0, p.x() - (x_lo + cell_)});
-        const double near_dy = std::max({y_lo - p.y(), 0.0, p.y() - (y_lo + cell_)});
-        const double far_dx = std::max(std::abs(p.x() - x_lo), std::abs(p.x() - (x_lo + cell_)));
-        const double far_dy = std::max(std::abs(p.y() - y_lo), std::abs(p.y() - (y_lo + cell_)));
-        visit(static_cast<size_t>(gy) * cols_ + gx, near_dx * near_dx + near_dy * near_dy,
-              far_dx * far_dx + far_dy * far_dy);
+        double near_sq, far_sq;
+        rectangleDistances(p.x(), p.y(), x_lo, y_lo, x_lo + cell_, y_lo + cell_, &near_sq, &far_sq);
+        visit(static_cast<size_t>(gy) * cols_ + gx, near_sq, far_sq);
       }
     }
   };
@@ -102,6 +123,48 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
       }
     }
   }
+}
+
+void NearestLightField::resolveFineCell(int fine, FineCell* f) const {
+  const int fx = fine % fine_cols_, fy = fine / fine_cols_;
+  const int cell = (fy / kFinePerCell) * cols_ + fx / kFinePerCell;
+  const double x_lo = u0_ + fx * fine_cell_ - kFineMarginPx, y_lo = v0_ + fy * fine_cell_ - kFineMarginPx;
+  const double x_hi = x_lo + fine_cell_ + 2.0 * kFineMarginPx, y_hi = y_lo + fine_cell_ + 2.0 * kFineMarginPx;
+  const double centre_x = 0.5 * (x_lo + x_hi), centre_y = 0.5 * (y_lo + y_hi);
+  const CellLight* const first = cell_lights_.data() + cell_start_[cell];
+  const CellLight* const last = cell_lights_.data() + cell_start_[cell + 1];
+  f->epoch = epoch_;
+  // The coarse list holds every light that can be nearest within the cap anywhere in the cell.
+  const CellLight* winner = nullptr;
+  double winner_sq = 0.0, min_near_sq = cap_sq_;
+  for (const CellLight* c = first; c < last; ++c) {
+    double near_sq, far_sq;
+    rectangleDistances(c->u, c->v, x_lo, y_lo, x_hi, y_hi, &near_sq, &far_sq);
+    min_near_sq = std::min(min_near_sq, near_sq);
+    const double du = c->u - centre_x, dv = c->v - centre_y;
+    if (winner == nullptr || du * du + dv * dv < winner_sq) {
+      winner = c;
+      winner_sq = du * du + dv * dv;
+    }
+  }
+  if (!(min_near_sq < cap_sq_)) {
+    f->light = kNoLight;
+    return;
+  }
+  // The light nearest to the centre is nearest everywhere in the fine cell when the whole cell
+  // lies on its side of the bisector with every other light; a half-plane holds a rectangle
+  // when it holds its four corners.
+  const double corner_x[4] = {x_lo, x_hi, x_lo, x_hi}, corner_y[4] = {y_lo, y_lo, y_hi, y_hi};
+  bool sole = true;
+  for (const CellLight* c = first; c < last && sole; ++c) {
+    if (c == winner) continue;
+    for (int k = 0; k < 4; ++k) {
+      const double wu = winner->u - corner_x[k], wv = winner->v - corner_y[k];
+      const double cu = c->u - corner_x[k], cv = c->v - corner_y[k];
+      sole = sole && wu * wu + wv * wv < cu * cu + cv * cv;
+    }
+  }
+  f->light = sole ? static_cast<std::int16_t>(winner->index) : kAmbiguous;
 }
 
 }  // namespace beacon_landing

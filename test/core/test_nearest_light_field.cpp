@@ -32,3 +32,36 @@ TEST(NearestLightField, OutsideTheRectangleIsTheCap) {
   EXPECT_DOUBLE_EQ(field.distance(5.0, 100.5), 30.0);
   EXPECT_NEAR(field.distance(8.0, 9.0), 5.0, 1e-12);
 }
+
+// Queries remember each fine cell's sole light until the next build: a rebuilt field must answer
+// for its own lights at every point an earlier build's queries visited, repeatedly.
+TEST(NearestLightField, RebuiltFieldForgetsTheEarlierLights) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 640.0), v(0.0, 512.0), jitter(-4.0, 4.0);
+  NearestLightField field;
+  const double cap = 48.0;
+  std::vector<Eigen::Vector2d> queries;
+  for (int q = 0; q < 300; ++q) queries.emplace_back(u(rng), v(rng));
+  for (int frame = 0; frame < 5; ++frame) {
+    std::vector<Eigen::Vector2d> lights;
+    for (int i = 0; i < 40; ++i) lights.emplace_back(u(rng), v(rng));
+    field.build(lights, -10.0, -10.0, 660.0, 530.0, cap);
+    for (int pass = 0; pass < 3; ++pass) {
+      for (const Eigen::Vector2d& centre : queries) {
+        const Eigen::Vector2d q = centre + Eigen::Vector2d(jitter(rng), jitter(rng));
+        double best = cap;
+        int best_index = -1;
+        for (size_t i = 0; i < lights.size(); ++i) {
+          const double d = (lights[i] - q).norm();
+          if (d < best) {
+            best = d;
+            best_index = static_cast<int>(i);
+          }
+        }
+        int index = -2;
+        ASSERT_NEAR(field.nearest(q.x(), q.y(), &index), best, 1e-9) << "frame " << frame << " at " << q.transpose();
+        ASSERT_EQ(index, best_index) << "frame " << frame << " at " << q.transpose();
+      }
+    }
+  }
+}

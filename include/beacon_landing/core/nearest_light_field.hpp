@@ -4,13 +4,20 @@
  *  the distance to the nearest detected light, saturated at a cap. A coarse grid stores, per
  *  cell, the few lights that can be nearest to some point of the cell, sorted by their distance
  *  to the cell, so a query costs a cell lookup and the distances (four at a time) until no
- *  later light can win,
- *  and building it costs O(lights x cells within the cap) instead of a pass over every pixel.
+ *  later light can win, and building it costs O(lights x cells within the cap) instead of a
+ *  pass over every pixel.
+ *
+ *  The particles of a tracking filter put each beacon into the same few pixels, so queries
+ *  repeat: a finer grid remembers, per fine cell and from its first query of the frame on,
+ *  the one light that is nearest everywhere in it (or that none is within the cap). Most
+ *  queries then cost one distance; fine cells that a Voronoi edge crosses take the lists.
+ *  Queries modify that memo: one field must not be queried from two threads at once.
  */
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace beacon_landing {
@@ -32,6 +39,34 @@ class NearestLightField {
     const double fu = (u - u0_) * inv_cell_, fv = (v - v0_) * inv_cell_;
     if (!(fu >= 0.0 && fv >= 0.0 && fu < cols_ && fv < rows_)) return cap_sq_;
     const int cell = static_cast<int>(fv) * cols_ + static_cast<int>(fu);
+    if (memo_enabled_) {
+      const int fine = static_cast<int>(fv * kFinePerCell) * fine_cols_ + static_cast<int>(fu * kFinePerCell);
+      FineCell& f = fine_[static_cast<size_t>(fine)];
+      if (f.epoch != epoch_) resolveFineCell(fine, &f);
+      if (f.light >= 0) {
+        const Eigen::Vector2d& p = lights_[static_cast<size_t>(f.light)];
+        const double du = p.x() - u, dv = p.y() - v;
+        const double d2 = du * du + dv * dv;
+        if (!(d2 < cap_sq_)) return cap_sq_;
+        *index = f.light;
+        return d2;
+      }
+      if (f.light == kNoLight) return cap_sq_;
+    }
+    return walkCell(cell, u, v, index);
+  }
+
+  double distance(double u, double v) const {
+    int unused;
+    return nearest(u, v, &unused);
+  }
+
+  double cap() const { return cap_; }
+  int lightCount() const { return static_cast<int>(lights_.size()); }
+
+ private:
+  /*! The exact query over a cell's lists. */
+  double walkCell(int cell, double u, double v, int* index) const {
     double best = cap_sq_;
     int best_index = -1;
     const LightBlock* const end = blocks_.data() + block_start_[cell + 1];
@@ -58,15 +93,6 @@ class NearestLightField {
     return best;
   }
 
-  double distance(double u, double v) const {
-    int unused;
-    return nearest(u, v, &unused);
-  }
-
-  double cap() const { return cap_; }
-  int lightCount() const { return static_cast<int>(lights_.size()); }
-
- private:
   double u0_ = 0.0, v0_ = 0.0, inv_cell_ = 1.0, cell_ = 1.0, cap_ = 0.0, cap_sq_ = 0.0;
   int cols_ = 0, rows_ = 0;
   std::vector<Eigen::Vector2d> lights_;
@@ -91,6 +117,23 @@ class NearestLightField {
   std::vector<int> block_start_;        // CSR offsets into blocks_, cols * rows + 1 entries
   std::vector<LightBlock> blocks_;      // cell_lights_ regrouped in blocks, for the queries
   std::vector<int> fill_cursor_;
+
+  /*! Per fine cell: the build it was resolved in, and its sole light (an index into lights_),
+   *  kNoLight when every point of it is beyond the cap, or kAmbiguous. */
+  struct FineCell {
+    std::uint16_t epoch;
+    std::int16_t light;
+  };
+  static constexpr int kFinePerCell = 12;  // per coarse cell and axis: 1 px at the default cap
+  static constexpr std::int16_t kNoLight = -1, kAmbiguous = -2;
+  int fine_cols_ = 0;
+  double fine_cell_ = 1.0;
+  std::uint16_t epoch_ = 0;
+  bool memo_enabled_ = false;  // light indices must fit a FineCell
+  mutable std::vector<FineCell> fine_;
+
+  /*! Works out a fine cell's sole light from its coarse cell's list (see the file comment). */
+  void resolveFineCell(int fine, FineCell* f) const;
 };
 
 }  // namespace beacon_landing
