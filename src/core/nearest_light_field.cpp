@@ -15,10 +15,10 @@ constexpr double kMinCellPx = 4.0;
 constexpr double kFineMarginPx = 1e-6;
 
 /*! Squared distances from a point to the nearest and the farthest point of a rectangle. */
-void rectangleDistances(double px, double py, double x_lo, double y_lo, double x_hi, double y_hi,
-                        double* near_sq, double* far_sq) {
-  const double near_dx = std::max({x_lo - px, 0.0, px - x_hi});
-  const double near_dy = std::max({y_lo - py, 0.0, py - y_hi});
+inline void rectangleDistances(double px, double py, double x_lo, double y_lo, double x_hi, double y_hi,
+                               double* near_sq, double* far_sq) {
+  const double near_dx = std::max(std::max(x_lo - px, 0.0), px - x_hi);
+  const double near_dy = std::max(std::max(y_lo - py, 0.0), py - y_hi);
   const double far_dx = std::max(std::abs(px - x_lo), std::abs(px - x_hi));
   const double far_dy = std::max(std::abs(py - y_lo), std::abs(py - y_hi));
   *near_sq = near_dx * near_dx + near_dy * near_dy;
