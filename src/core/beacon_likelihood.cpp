@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "beacon_landing/core/fast_sincos.hpp"
 #include "beacon_landing/core/geometry.hpp"
 
 namespace beacon_landing {
@@ -41,7 +42,8 @@ Eigen::Matrix3d BeaconLikelihood::homography(double x, double y, double z, doubl
                                              double pitch_offset) const {
   // Camera point of beacon b = (bx, by, 0) seen from T:
   //   K R_bc^T (R^T Rz(-yaw) (b - T) - t_bc),  R = Ry(pitch) E Rx(roll).
-  const double c = std::cos(yaw), s = std::sin(yaw);
+  const SinCos yaw_sc = fastSinCos(yaw);
+  const double c = yaw_sc.cos, s = yaw_sc.sin;
   Eigen::Matrix3d g;
   g << c, s, -(c * x + s * y),  //
       -s, c, s * x - c * y,     //
