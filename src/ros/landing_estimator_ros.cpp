@@ -74,11 +74,13 @@ bool LandingEstimatorRos::start() {
   diagnostics_->add("landing estimator", this, &LandingEstimatorRos::produceDiagnostics);
   input_diagnostics_ = std::make_unique<InputDiagnostics>(diagnostics_.get(), output_options_.diagnostics);
   image_transport_ = std::make_unique<image_transport::ImageTransport>(nh_);
-  const image_transport::TransportHints hints("raw", ros::TransportHints(), private_nh_);
+  // No Nagle delay on the inputs a frame waits for: a message goes out as soon as it is written.
+  const ros::TransportHints low_latency = ros::TransportHints().tcpNoDelay();
+  const image_transport::TransportHints hints("raw", low_latency, private_nh_);
   image_filter_.subscribe(*image_transport_, "camera/image_raw", kImageQueue, hints);
   // Same naming rule as CameraSubscriber: camera_info is the image topic's sibling.
   info_filter_.subscribe(nh_, image_transport::getCameraInfoTopic(nh_.resolveName("camera/image_raw")),
-                         kImageQueue);
+                         kImageQueue, low_latency);
   camera_sync_ =
       std::make_unique<message_filters::TimeSynchronizer<sensor_msgs::Image, sensor_msgs::CameraInfo>>(
           image_filter_, info_filter_, kCameraSyncQueue);
@@ -98,7 +100,7 @@ bool LandingEstimatorRos::start() {
         ++received_["camera_info"];
         ++infos_since_pair_;
       }));
-  imu_sub_ = nh_.subscribe("imu/data", kImuQueue, &LandingEstimatorRos::onImu, this);
+  imu_sub_ = nh_.subscribe("imu/data", kImuQueue, &LandingEstimatorRos::onImu, this, low_latency);
   range_sub_ = nh_.subscribe("altimeter", kRangeQueue, &LandingEstimatorRos::onRange, this);
   magnetometer_sub_ =
       nh_.subscribe("magnetometer", kMagnetometerQueue, &LandingEstimatorRos::onMagneticField, this);
