@@ -15,18 +15,7 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(test_config_loader beacon_landing_params gtest_main)
     target_compile_definitions(test_config_loader PRIVATE
       BEACON_LANDING_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/landing_estimator.yaml"
-      BEACON_LANDING_CONFIG_HEADER="${PROJECT_SOURCE_DIR}/include/beacon_landing/core/estimator_config.hpp")
-  endif()
-endif()
-
-if(CATKIN_ENABLE_TESTING)
-  # The exposure/ keys: shipped defaults against the code, every key read and named.
-  catkin_add_gtest(test_exposure_config test/ros/test_exposure_config.cpp)
-  if(TARGET test_exposure_config)
-    target_compile_options(test_exposure_config PRIVATE ${BEACON_LANDING_WARNINGS})
-    target_link_libraries(test_exposure_config beacon_landing_params gtest_main)
-    target_compile_definitions(test_exposure_config PRIVATE
-      BEACON_LANDING_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/landing_estimator.yaml"
+      BEACON_LANDING_CONFIG_HEADER="${PROJECT_SOURCE_DIR}/include/beacon_landing/core/estimator_config.hpp"
       BEACON_LANDING_EXPOSURE_HEADER="${PROJECT_SOURCE_DIR}/include/beacon_landing/core/exposure_controller.hpp")
   endif()
 endif()
