@@ -22,3 +22,21 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_steady_state_allocations PRIVATE ${BEACON_LANDING_WARNINGS})
   target_link_libraries(test_steady_state_allocations beacon_landing_core gtest_main ${OpenCV_LIBS})
 endif()
+
+# scripts/run_sanitizers.sh builds everything at -O0 (with UBSan three times faster to compile
+# than -O1) and passes BEACON_LANDING_SANITIZER_HOT_FLAGS (-O1) for the libraries where the tests
+# spend their time (estimator, simulator, scorer, the tests' scene renderer), so that the suite
+# still runs in minutes and the rostests keep their rates. The targets of several files whose
+# files also compile as one (no clashing file-local names) are built as one unit there: the
+# ROS and gtest headers are parsed once per target instead of once per file.
+if(CATKIN_ENABLE_TESTING AND BEACON_LANDING_SANITIZER_HOT_FLAGS)
+  set_target_properties(beacon_landing_params beacon_landing_eval beacon_landing_ros test_core
+    test_eval_scorer test_beacon_landing_sim landing_bag_eval PROPERTIES UNITY_BUILD ON)
+  set(hot_targets beacon_landing_core beacon_landing_sim beacon_landing_eval)
+  if(TARGET beacon_landing_test_scene)
+    list(APPEND hot_targets beacon_landing_test_scene)
+  endif()
+  foreach(target ${hot_targets})
+    target_compile_options(${target} PRIVATE ${BEACON_LANDING_SANITIZER_HOT_FLAGS})
+  endforeach()
+endif()
