@@ -48,10 +48,13 @@ void toReconfigure(const EstimatorConfig& core, LandingEstimatorConfig* request)
 EstimatorReconfigure::EstimatorReconfigure(const ros::NodeHandle& private_nh, const EstimatorConfig& running,
                                            Apply apply, Report report)
     : running_(running), apply_(std::move(apply)), report_(std::move(report)) {
-  server_ = std::make_unique<dynamic_reconfigure::Server<LandingEstimatorConfig>>(private_nh);
+  server_ = std::make_unique<dynamic_reconfigure::Server<LandingEstimatorConfig>>(mutex_, private_nh);
   LandingEstimatorConfig initial = LandingEstimatorConfig::__getDefault__();
   toReconfigure(running_, &initial);
-  server_->updateConfig(initial);
+  {
+    const boost::recursive_mutex::scoped_lock lock(mutex_);
+    server_->updateConfig(initial);
+  }
   server_->setCallback([this](LandingEstimatorConfig& request, uint32_t level) { onRequest(request, level); });
 }
 

@@ -11,6 +11,7 @@
  */
 
 #include <beacon_landing/LandingEstimatorConfig.h>
+#include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/server.h>
 #include <ros/node_handle.h>
 
@@ -43,6 +44,9 @@ class EstimatorReconfigure {
   Apply apply_;
   Report report_;
   bool seeded_ = false;
+  // Ours, so that seeding the server with the running values (updateConfig) holds the lock a
+  // request takes: a server with a mutex of its own warns about that at every start.
+  boost::recursive_mutex mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<LandingEstimatorConfig>> server_;
 };
 
