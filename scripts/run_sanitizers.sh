@@ -25,8 +25,7 @@
 # scripts/sanitizer_reports.py judges them: ASan and UBSan errors always fail; leaks fail for our
 # executables, the nodelet manager and any stack through our libraries; leaks of the tools the
 # run starts (python3, make, sh, xargs, ...) are listed, not counted. test/fuzz/lsan.supp and
-# test/fuzz/ubsan.supp hold the suppressions, each documented with its reason (ubsan.supp: one
-# known report in src/core, with its fix).
+# test/fuzz/ubsan.supp hold the suppressions, each documented with its reason.
 #
 # Usage: scripts/run_sanitizers.sh [--debug-info]   (-g1: file and line in the reports)
 #   Ends with "N passed, N failed". Environment: BEACON_LANDING_WS, BEACON_LANDING_SANITIZER_JOBS

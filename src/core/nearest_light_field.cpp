@@ -92,6 +92,8 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
   // Nearest to the cell first, so that a query stops at the first light that cannot beat the
   // best so far. Lists are short: insertion sort, stable, no allocation.
   for (size_t c = 0; c < cells; ++c) {
+    // Nothing to sort in a list of one; and with no lights at all the storage is null.
+    if (cell_start_[c + 1] - cell_start_[c] < 2) continue;
     CellLight* first = cell_lights_.data() + cell_start_[c];
     CellLight* last = cell_lights_.data() + cell_start_[c + 1];
     for (CellLight* it = first + 1; it < last; ++it) {

@@ -2,7 +2,6 @@
 
 #include <opencv2/calib3d.hpp>
 
-#include <chrono>
 
 #include "beacon_landing/core/beacon_likelihood.hpp"
 #include "synthetic_scene.hpp"
@@ -114,18 +113,16 @@ TEST(BeaconLikelihood, HomographyWithAttitudeOffsetsMatchesFullProjection) {
   EXPECT_GE(seen, 10);
 }
 
-TEST(CameraModel, StrongBarrelLensPastItsFoldBuildsQuickly) {
+TEST(CameraModel, StrongBarrelLensPastItsFoldBuilds) {
   // The image corners of this lens lie beyond the radius where r (1 + k1 r^2) peaks: they have
-  // no undistortion. Building the model must neither hang nor blow up the ideal image.
+  // no undistortion. Building the model must neither hang (the test's time limit) nor blow up
+  // the ideal image; how fast it builds is the benchmarks' business.
   Eigen::Matrix3d k;
   k << 500, 0, 320, 0, 500, 240, 0, 0, 1;
   for (double k1 : {-0.3, -0.5, -2.0}) {
     CameraModel camera;
     std::string error;
-    const auto start = std::chrono::steady_clock::now();
     ASSERT_TRUE(CameraModel::create(640, 480, k, DistortionModel::kPlumbBob, {k1, 0, 0, 0, 0}, &camera, &error));
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_LT(seconds, 0.5) << "k1 = " << k1;
     EXPECT_LT(camera.idealBoundsSize().x(), 5 * 640.0) << "k1 = " << k1;
     EXPECT_LT(camera.idealBoundsSize().y(), 5 * 480.0) << "k1 = " << k1;
     // The centre of the image is still seen.

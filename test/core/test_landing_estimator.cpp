@@ -27,12 +27,13 @@ EstimatorConfig makeConfig(const test::TruthPose& start, const Eigen::Vector4d& 
 
 /*! Feeds the estimator a synthetic approach and records the position error per frame. */
 struct ApproachRun {
-  std::vector<double> stamps, position_errors, yaw_errors, sigmas;
+  std::vector<double> stamps, position_errors, yaw_errors, sigmas, along_track_errors, pitch_errors;
   std::vector<EstimatorState> states;
 };
 
 ApproachRun flyApproach(LandingEstimator* estimator, const CameraModel& camera, double duration,
-                        double yaw_bias = degToRad(4.0), double blackout_from = -1.0, double blackout_to = -1.0) {
+                        double yaw_bias = degToRad(4.0), double blackout_from = -1.0, double blackout_to = -1.0,
+                        double pitch_bias = 0.0) {
   const Eigen::Isometry3d base_to_camera = test::makeBaseToCamera();
   std::string error;
   EXPECT_TRUE(estimator->setCamera(camera, base_to_camera, &error)) << error;
@@ -49,7 +50,7 @@ ApproachRun flyApproach(LandingEstimator* estimator, const CameraModel& camera, 
       ImuSample s;
       s.stamp = t0 + imu_tick * 0.01;
       s.orientation_enu_base = Eigen::Quaterniond(
-          enu_from_runway * rotationFromYawPitchRoll(p.yaw + yaw_bias, p.pitch, p.roll));
+          enu_from_runway * rotationFromYawPitchRoll(p.yaw + yaw_bias, p.pitch + pitch_bias, p.roll));
       estimator->addImu(s);
     }
     const test::TruthPose truth = test::approachPose(t, kStartDistance);
@@ -72,9 +73,13 @@ ApproachRun flyApproach(LandingEstimator* estimator, const CameraModel& camera, 
     run.yaw_errors.push_back(std::abs(wrapAngle(yaw - truth.yaw)));
     run.sigmas.push_back(std::sqrt(result.pose.covariance.topLeftCorner<3, 3>().trace()));
     run.states.push_back(result.state);
+    run.along_track_errors.push_back(result.pose.position.x() - truth.position.x());
+    run.pitch_errors.push_back(
+        std::abs(yawPitchRollFromRotation(result.pose.orientation.toRotationMatrix()).pitch - truth.pitch));
     if (std::getenv("BEACON_LANDING_TEST_VERBOSE")) {
-      std::printf("t=%.2f err=%.2f yaw=%.3f sigma=%.2f state=%s ess=%.0f vis=%d match=%d\n", t,
-                  run.position_errors.back(), radToDeg(run.yaw_errors.back()), run.sigmas.back(),
+      std::printf("t=%.2f err=%.2f along=%.2f yaw=%.3f pitch=%.3f sigma=%.2f state=%s ess=%.0f vis=%d match=%d\n", t,
+                  run.position_errors.back(), run.along_track_errors.back(), radToDeg(run.yaw_errors.back()),
+                  radToDeg(run.pitch_errors.back()), run.sigmas.back(),
                   toString(result.state), result.effective_sample_size, result.visible_beacons,
                   result.matched_beacons);
     }
@@ -101,6 +106,22 @@ TEST(LandingEstimator, ConvergesFromTheInsPriorAndTracksToTouchdown) {
   EXPECT_LT(worst_after_5s, 5.0);
   EXPECT_LT(worst_last_2s, 0.5);
   EXPECT_LT(radToDeg(worst_yaw_last_2s), 0.5);
+}
+
+TEST(LandingEstimator, TheLightsCorrectTheImusPitchError) {
+  // A 0.4 deg pitch error moves every beacon by 6 px. The particles carry the IMU's attitude
+  // error, so the published pitch must come from the lights, not from the IMU.
+  const test::TruthPose start = test::approachPose(0.0, kStartDistance);
+  LandingEstimator estimator(makeConfig(start, Eigen::Vector4d(30.0, -20.0, 3.0, degToRad(2.0))));
+  const double pitch_bias = degToRad(0.4);
+  const ApproachRun run = flyApproach(&estimator, test::makeCamera(true), 20.0, degToRad(2.0), -1.0, -1.0, pitch_bias);
+  double worst_pitch = 0.0;
+  for (size_t i = 0; i < run.stamps.size(); ++i) {
+    if (run.stamps[i] < 6.0) continue;
+    EXPECT_EQ(run.states[i], EstimatorState::kTracking) << "at t = " << run.stamps[i];
+    worst_pitch = std::max(worst_pitch, run.pitch_errors[i]);
+  }
+  EXPECT_LT(radToDeg(worst_pitch), 0.25 * radToDeg(pitch_bias)) << "the published pitch must beat the IMU's";
 }
 
 TEST(LandingEstimator, DeclaresLostInABlackoutAndRecovers) {
