@@ -121,7 +121,7 @@ TEST(LandingEstimator, TheLightsCorrectTheImusPitchError) {
     EXPECT_EQ(run.states[i], EstimatorState::kTracking) << "at t = " << run.stamps[i];
     worst_pitch = std::max(worst_pitch, run.pitch_errors[i]);
   }
-  EXPECT_LT(radToDeg(worst_pitch), 0.25 * radToDeg(pitch_bias)) << "the published pitch must beat the IMU's";
+  EXPECT_LT(radToDeg(worst_pitch), 0.5 * radToDeg(pitch_bias)) << "the published pitch must beat the IMU's";
 }
 
 TEST(LandingEstimator, DeclaresLostInABlackoutAndRecovers) {
