@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <type_traits>
 
 namespace beacon_landing {
@@ -54,10 +53,8 @@ void BeaconDetector::reserve(int width, int height) {
   block_max_.resize(blocks);
   columns8_.resize(width);
   columns16_.resize(width);
-  peak_flags_.resize(static_cast<size_t>(width) + kFlagWord);
-  levels8_.resize(static_cast<size_t>(width));
-  levels16_.resize(static_cast<size_t>(width));
-  hot_runs_.reserve(static_cast<size_t>((width + block - 1) / block));
+  peak_flags_.resize(static_cast<size_t>(width));
+  hot_blocks_.reserve(static_cast<size_t>((width + block - 1) / block));
   const size_t pixels = static_cast<size_t>(width) * height;
   if (region_visited_.size() < pixels) region_visited_.assign(pixels, 0);
   // Never more than the frame holds: the product of the largest blob and detection counts that
@@ -177,66 +174,50 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
   candidates_.clear();
   auto weaker = [](const Candidate& a, const Candidate& b) { return a.amplitude > b.amplitude; };
   std::uint8_t* const is_peak = peak_flags_.data();
-  Pixel* const level = [this]() -> Pixel* {
-    if constexpr (sizeof(Pixel) == 1) return levels8_.data(); else return levels16_.data();
-  }();
-  int hot_row = -1;  // the block row hot_runs_ lists the runs of
+  int hot_row = -1;  // the block row hot_blocks_ lists the blocks of
   for (int y = 1; y < h - 1; ++y) {
     const Pixel* up = row(y - 1);
     const Pixel* r = row(y);
     const Pixel* down = row(y + 1);
     const int by = y / block;
     if (by != hot_row) {
-      // Runs of adjacent hot blocks are scanned as one: under clutter every block is hot, and
-      // a loop per block of a few pixels cost more in set-up than in pixels.
       hot_row = by;
-      hot_runs_.clear();
+      hot_blocks_.clear();
       for (int bx = 0; bx < bw; ++bx) {
         const size_t bi = static_cast<size_t>(by) * bw + bx;
-        if (!(block_max_[bi] >= block_threshold_[bi])) continue;
-        const int x_begin = std::max(1, bx * block), x_end = std::min(w - 1, (bx + 1) * block);
-        // An integer pixel is at or above the threshold exactly when it reaches its ceiling.
-        const Pixel block_level = static_cast<Pixel>(std::ceil(block_threshold_[bi]));
-        std::fill(level + x_begin, level + x_end, block_level);
-        if (!hot_runs_.empty() && hot_runs_.back().x_end == x_begin) {
-          hot_runs_.back().x_end = x_end;
-        } else if (x_begin < x_end) {
-          hot_runs_.push_back(PixelRun{x_begin, x_end});
-        }
+        if (block_max_[bi] >= block_threshold_[bi]) hot_blocks_.push_back(bx);
       }
     }
-    for (const PixelRun& run : hot_runs_) {
+    for (const int bx : hot_blocks_) {
+      const size_t bi = static_cast<size_t>(by) * bw + bx;
+      const float threshold = block_threshold_[bi];
+      // An integer pixel is at or above the threshold exactly when it reaches its ceiling.
+      const Pixel level = static_cast<Pixel>(std::ceil(threshold));
+      const int x_begin = std::max(1, bx * block), x_end = std::min(w - 1, (bx + 1) * block);
       // Strict against earlier neighbours in raster order, non-strict against later ones:
       // exactly one pixel of a flat plateau (a saturated blob) survives.
-      for (int x = run.x_begin; x < run.x_end; ++x) {
+      for (int x = x_begin; x < x_end; ++x) {
         const Pixel v = r[x];
-        is_peak[x] = (v >= level[x]) & (v > up[x - 1]) & (v > up[x]) & (v > up[x + 1]) & (v > r[x - 1]) &
+        is_peak[x] = (v >= level) & (v > up[x - 1]) & (v > up[x]) & (v > up[x + 1]) & (v > r[x - 1]) &
                      (v >= r[x + 1]) & (v >= down[x - 1]) & (v >= down[x]) & (v >= down[x + 1]);
       }
-      // The flags eight at a time: a word without a peak costs one test, not eight branches.
-      std::fill(is_peak + run.x_end, is_peak + run.x_end + kFlagWord, std::uint8_t{0});
-      for (int x0 = run.x_begin; x0 < run.x_end; x0 += kFlagWord) {
-        std::uint64_t word;
-        std::memcpy(&word, is_peak + x0, sizeof word);
-        for (; word != 0; word &= word - 1) {
-          const int x = x0 + __builtin_ctzll(word) / 8;
-          const size_t bi = static_cast<size_t>(by) * bw + x / block;
-          const double background = robust_mean_[bi] * full_scale;
-          // A light spreads over its neighbours (a PSF is wider than a pixel); a lone hot
-          // pixel or a noise spike does not.
-          const double excess = r[x] - background;
-          const double support = (up[x] - background) + (down[x] - background) + (r[x - 1] - background) +
-                                 (r[x + 1] - background);
-          if (support < config_.min_support * excess) continue;
-          const Candidate c{static_cast<float>(excess / full_scale), x, y};
-          if (candidates_.size() < keep) {
-            candidates_.push_back(c);
-            std::push_heap(candidates_.begin(), candidates_.end(), weaker);
-          } else if (c.amplitude > candidates_.front().amplitude) {
-            std::pop_heap(candidates_.begin(), candidates_.end(), weaker);
-            candidates_.back() = c;
-            std::push_heap(candidates_.begin(), candidates_.end(), weaker);
-          }
+      const double background = robust_mean_[bi] * full_scale;
+      for (int x = x_begin; x < x_end; ++x) {
+        if (!is_peak[x]) continue;
+        // A light spreads over its neighbours (a PSF is wider than a pixel); a lone hot pixel
+        // or a noise spike does not.
+        const double excess = r[x] - background;
+        const double support = (up[x] - background) + (down[x] - background) + (r[x - 1] - background) +
+                               (r[x + 1] - background);
+        if (support < config_.min_support * excess) continue;
+        const Candidate c{static_cast<float>(excess / full_scale), x, y};
+        if (candidates_.size() < keep) {
+          candidates_.push_back(c);
+          std::push_heap(candidates_.begin(), candidates_.end(), weaker);
+        } else if (c.amplitude > candidates_.front().amplitude) {
+          std::pop_heap(candidates_.begin(), candidates_.end(), weaker);
+          candidates_.back() = c;
+          std::push_heap(candidates_.begin(), candidates_.end(), weaker);
         }
       }
     }

@@ -70,14 +70,8 @@ class BeaconDetector {
   };
   ColumnScratch<std::uint32_t, std::uint8_t> columns8_;
   ColumnScratch<std::uint64_t, std::uint16_t> columns16_;
-  static constexpr int kFlagWord = 8;     // pass 2 reads the flags a 64-bit word at a time
-  std::vector<std::uint8_t> peak_flags_;  // pass 2: local-maximum flags of a run, per column (+ a word)
-  std::vector<std::uint8_t> levels8_;     // pass 2: per column, the integer threshold of its block
-  std::vector<std::uint16_t> levels16_;
-  struct PixelRun {
-    int x_begin, x_end;
-  };
-  std::vector<PixelRun> hot_runs_;  // pass 2: columns of adjacent blocks that reach their threshold
+  std::vector<std::uint8_t> peak_flags_;  // pass 2: local-maximum flags of a run, per column
+  std::vector<int> hot_blocks_;          // pass 2: blocks of a block row that reach their threshold
   struct Candidate {
     float amplitude;
     int x, y;
