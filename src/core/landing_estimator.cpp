@@ -429,9 +429,9 @@ class LandingEstimator::Impl {
       if (config_.filter.smooth_position) r->pose.position = smoother_.position();
       // The fix is only as sure as the cloud it was polished from: fresh from acquisition the
       // cloud still spreads over metres that a fix of a dozen lights claims to know to decimetres.
-      const int cloud_axes[4] = {0, 1, 2, 3}, ros_axes[4] = {0, 1, 2, 5};  // x y z yaw
+      const int ros_axes[4] = {0, 1, 2, 5};  // the cloud's x y z yaw in the ROS order
       for (int k = 0; k < 4; ++k) {
-        const double cloud_variance = moments_.pose_covariance(cloud_axes[k], cloud_axes[k]);
+        const double cloud_variance = moments_.pose_covariance(k, k);
         const int a = ros_axes[k];
         if (!(cloud_variance > cov(a, a))) continue;
         const double scale = std::sqrt(cloud_variance / std::max(cov(a, a), 1e-12));

@@ -12,7 +12,6 @@ namespace {
 // A fixed-wing on final never climbs or dives steeper than this; bounding the random walk keeps
 // particles out of impossible corners of the state space.
 constexpr double kMaxClimbRad = degToRad(30.0);
-
 }  // namespace
 
 void MotionModel::predict(double dt, double yaw_change, double noise_scale, ParticleSet* p,

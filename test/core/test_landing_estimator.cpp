@@ -27,7 +27,7 @@ EstimatorConfig makeConfig(const test::TruthPose& start, const Eigen::Vector4d& 
 
 /*! Feeds the estimator a synthetic approach and records the position error per frame. */
 struct ApproachRun {
-  std::vector<double> stamps, position_errors, yaw_errors, sigmas, along_track_errors, pitch_errors;
+  std::vector<double> stamps, position_errors, yaw_errors, sigmas, pitch_errors;
   std::vector<EstimatorState> states;
 };
 
@@ -73,12 +73,12 @@ ApproachRun flyApproach(LandingEstimator* estimator, const CameraModel& camera, 
     run.yaw_errors.push_back(std::abs(wrapAngle(yaw - truth.yaw)));
     run.sigmas.push_back(std::sqrt(result.pose.covariance.topLeftCorner<3, 3>().trace()));
     run.states.push_back(result.state);
-    run.along_track_errors.push_back(result.pose.position.x() - truth.position.x());
     run.pitch_errors.push_back(
         std::abs(yawPitchRollFromRotation(result.pose.orientation.toRotationMatrix()).pitch - truth.pitch));
     if (std::getenv("BEACON_LANDING_TEST_VERBOSE")) {
       std::printf("t=%.2f err=%.2f along=%.2f yaw=%.3f pitch=%.3f sigma=%.2f state=%s ess=%.0f vis=%d match=%d\n", t,
-                  run.position_errors.back(), run.along_track_errors.back(), radToDeg(run.yaw_errors.back()),
+                  run.position_errors.back(), result.pose.position.x() - truth.position.x(),
+                  radToDeg(run.yaw_errors.back()),
                   radToDeg(run.pitch_errors.back()), run.sigmas.back(),
                   toString(result.state), result.effective_sample_size, result.visible_beacons,
                   result.matched_beacons);
