@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <limits>
 
 namespace beacon_landing {
 
@@ -45,15 +47,17 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
   // A new epoch invalidates every fine cell at once; when the counter wraps, the stale stamps
   // are cleared so that none of them can pass for current.
   if (++epoch_ == 0 || fine_.size() != fine_cells) {
-    fine_.assign(fine_cells, FineCell{0, kAmbiguous});
+    fine_.assign(fine_cells, FineCell{0, kAmbiguous, kAmbiguous});
     epoch_ = 1;
   }
   bound_sq_.assign(cells, cap_sq_);
-  cell_start_.assign(cells + 1, 0);
 
-  // Cells a light can be nearest to lie within the cap of it.
+  // One geometric pass. The cells a light can be nearest to lie within the cap of it; the
+  // nearest light of every point of a cell is no farther than the best "farthest corner".
   const int reach = static_cast<int>(std::ceil(cap_ / cell_)) + 1;
-  auto for_cells_near = [&](const Eigen::Vector2d& p, auto&& visit) {
+  candidates_.clear();
+  for (size_t i = 0; i < lights_.size(); ++i) {
+    const Eigen::Vector2d& p = lights_[i];
     const int cx = static_cast<int>(std::floor((p.x() - u0_) * inv_cell_));
     const int cy = static_cast<int>(std::floor((p.y() - v0_) * inv_cell_));
     for (int gy = std::max(0, cy - reach); gy <= std::min(rows_ - 1, cy + reach); ++gy) {
@@ -61,69 +65,50 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
         const double x_lo = u0_ + gx * cell_, y_lo = v0_ + gy * cell_;
         double near_sq, far_sq;
         rectangleDistances(p.x(), p.y(), x_lo, y_lo, x_lo + cell_, y_lo + cell_, &near_sq, &far_sq);
-        visit(static_cast<size_t>(gy) * cols_ + gx, near_sq, far_sq);
+        const int cell = gy * cols_ + gx;
+        bound_sq_[static_cast<size_t>(cell)] = std::min(bound_sq_[static_cast<size_t>(cell)], far_sq);
+        if (near_sq < cap_sq_) candidates_.push_back(Candidate{cell, static_cast<int>(i), near_sq});
       }
     }
-  };
-  // 1) The nearest light of every point of a cell is no farther than the best "farthest corner".
-  for (const auto& p : lights_) {
-    for_cells_near(p, [&](size_t cell, double, double far_sq) {
-      bound_sq_[cell] = std::min(bound_sq_[cell], far_sq);
-    });
   }
-  // 2) A light whose nearest point of the cell is beyond that bound can never be the nearest.
-  auto relevant = [&](size_t cell, double near_sq) { return near_sq <= bound_sq_[cell] && near_sq < cap_sq_; };
-  for (const auto& p : lights_) {
-    for_cells_near(p, [&](size_t cell, double near_sq, double) {
-      if (relevant(cell, near_sq)) ++cell_start_[cell + 1];
-    });
-  }
-  for (size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
-  cell_lights_.resize(static_cast<size_t>(cell_start_[cells]));
-  std::vector<int>& cursor = fill_cursor_;  // next free slot of each cell
-  cursor.assign(cell_start_.begin(), cell_start_.end() - 1);
-  for (size_t i = 0; i < lights_.size(); ++i) {
-    for_cells_near(lights_[i], [&](size_t cell, double near_sq, double) {
-      if (relevant(cell, near_sq))
-        cell_lights_[static_cast<size_t>(cursor[cell]++)] =
-            CellLight{lights_[i].x(), lights_[i].y(), near_sq, static_cast<int>(i)};
-    });
-  }
-  // Nearest to the cell first, so that a query stops at the first light that cannot beat the
-  // best so far. Lists are short: insertion sort, stable, no allocation.
-  for (size_t c = 0; c < cells; ++c) {
-    // Nothing to sort in a list of one; and with no lights at all the storage is null.
-    if (cell_start_[c + 1] - cell_start_[c] < 2) continue;
-    CellLight* first = cell_lights_.data() + cell_start_[c];
-    CellLight* last = cell_lights_.data() + cell_start_[c + 1];
-    for (CellLight* it = first + 1; it < last; ++it) {
-      const CellLight moving = *it;
-      CellLight* hole = it;
-      for (; hole > first && (hole - 1)->near_sq > moving.near_sq; --hole) *hole = *(hole - 1);
-      *hole = moving;
-    }
-  }
-  // The same lists in blocks of four; padding lights sit so far away that they never win.
+  // A light whose nearest point of the cell is beyond that bound can never be the nearest.
+  auto relevant = [&](const Candidate& c) { return c.near_sq <= bound_sq_[static_cast<size_t>(c.cell)]; };
+  fill_count_.assign(cells, 0);
+  for (const Candidate& c : candidates_) fill_count_[static_cast<size_t>(c.cell)] += relevant(c);
   block_start_.assign(cells + 1, 0);
-  for (size_t c = 0; c < cells; ++c) {
-    const int count = cell_start_[c + 1] - cell_start_[c];
-    block_start_[c + 1] = block_start_[c] + (count + kBlockLights - 1) / kBlockLights;
-  }
-  constexpr double kNeverNearest = 1e150;  // squared it is still finite and above any cap
-  blocks_.resize(static_cast<size_t>(block_start_[cells]));
-  for (size_t c = 0; c < cells; ++c) {
-    const CellLight* first = cell_lights_.data() + cell_start_[c];
-    const int count = cell_start_[c + 1] - cell_start_[c];
-    for (int k = 0; k < count; k += kBlockLights) {
-      LightBlock& block = blocks_[static_cast<size_t>(block_start_[c] + k / kBlockLights)];
-      block.first_near_sq = first[k].near_sq;
-      for (int j = 0; j < kBlockLights; ++j) {
-        const bool real = k + j < count;
-        block.u[j] = real ? first[k + j].u : kNeverNearest;
-        block.v[j] = real ? first[k + j].v : kNeverNearest;
-        block.index[j] = real ? first[k + j].index : -1;
-      }
+  for (size_t c = 0; c < cells; ++c)
+    block_start_[c + 1] = block_start_[c] + (fill_count_[c] + kBlockLights - 1) / kBlockLights;
+  // Every slot starts as padding, so far away that it never wins (squared still finite).
+  constexpr double kNeverNearest = 1e150;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  LightBlock padding;
+  std::fill(std::begin(padding.u), std::end(padding.u), kNeverNearest);
+  std::fill(std::begin(padding.v), std::end(padding.v), kNeverNearest);
+  std::fill(std::begin(padding.index), std::end(padding.index), -1);
+  std::fill(std::begin(padding.near_sq), std::end(padding.near_sq), kInf);
+  blocks_.assign(static_cast<size_t>(block_start_[cells]), padding);
+  // Insertion in light order, nearest to the cell first: a query stops at the first light that
+  // cannot beat the best so far. Lists are short, the insertion is stable, nothing allocates.
+  std::fill(fill_count_.begin(), fill_count_.end(), 0);
+  for (const Candidate& c : candidates_) {
+    if (!relevant(c)) continue;
+    LightBlock* list = blocks_.data() + block_start_[static_cast<size_t>(c.cell)];
+    int hole = fill_count_[static_cast<size_t>(c.cell)]++;
+    for (; hole > 0; --hole) {
+      const LightBlock& from = list[(hole - 1) / kBlockLights];
+      const int lane = (hole - 1) % kBlockLights;
+      if (!(from.near_sq[lane] > c.near_sq)) break;
+      LightBlock& to = list[hole / kBlockLights];
+      to.u[hole % kBlockLights] = from.u[lane];
+      to.v[hole % kBlockLights] = from.v[lane];
+      to.index[hole % kBlockLights] = from.index[lane];
+      to.near_sq[hole % kBlockLights] = from.near_sq[lane];
     }
+    LightBlock& to = list[hole / kBlockLights];
+    to.u[hole % kBlockLights] = lights_[static_cast<size_t>(c.light)].x();
+    to.v[hole % kBlockLights] = lights_[static_cast<size_t>(c.light)].y();
+    to.index[hole % kBlockLights] = c.light;
+    to.near_sq[hole % kBlockLights] = c.near_sq;
   }
 }
 
@@ -133,40 +118,54 @@ void NearestLightField::resolveFineCell(int fine, FineCell* f) const {
   const double x_lo = u0_ + fx * fine_cell_ - kFineMarginPx, y_lo = v0_ + fy * fine_cell_ - kFineMarginPx;
   const double x_hi = x_lo + fine_cell_ + 2.0 * kFineMarginPx, y_hi = y_lo + fine_cell_ + 2.0 * kFineMarginPx;
   const double centre_x = 0.5 * (x_lo + x_hi), centre_y = 0.5 * (y_lo + y_hi);
-  const CellLight* const first = cell_lights_.data() + cell_start_[cell];
-  const CellLight* const last = cell_lights_.data() + cell_start_[cell + 1];
+  const LightBlock* const first = blocks_.data() + block_start_[cell];
+  const LightBlock* const last = blocks_.data() + block_start_[cell + 1];
   f->epoch = epoch_;
   // The coarse list holds every light that can be nearest within the cap anywhere in the cell.
-  const CellLight* winner = nullptr;
-  double winner_sq = 0.0, min_near_sq = cap_sq_;
-  for (const CellLight* c = first; c < last; ++c) {
-    double near_sq, far_sq;
-    rectangleDistances(c->u, c->v, x_lo, y_lo, x_hi, y_hi, &near_sq, &far_sq);
-    min_near_sq = std::min(min_near_sq, near_sq);
-    const double du = c->u - centre_x, dv = c->v - centre_y;
-    if (winner == nullptr || du * du + dv * dv < winner_sq) {
-      winner = c;
-      winner_sq = du * du + dv * dv;
+  int winner = -1;
+  double winner_u = 0.0, winner_v = 0.0, winner_sq = 0.0, min_near_sq = cap_sq_;
+  for (const LightBlock* b = first; b < last; ++b) {
+    for (int k = 0; k < kBlockLights && b->index[k] >= 0; ++k) {
+      double near_sq, far_sq;
+      rectangleDistances(b->u[k], b->v[k], x_lo, y_lo, x_hi, y_hi, &near_sq, &far_sq);
+      min_near_sq = std::min(min_near_sq, near_sq);
+      const double du = b->u[k] - centre_x, dv = b->v[k] - centre_y;
+      if (winner < 0 || du * du + dv * dv < winner_sq) {
+        winner = b->index[k];
+        winner_u = b->u[k];
+        winner_v = b->v[k];
+        winner_sq = du * du + dv * dv;
+      }
     }
   }
   if (!(min_near_sq < cap_sq_)) {
-    f->light = kNoLight;
+    f->light = f->other = kNoLight;
     return;
   }
-  // The light nearest to the centre is nearest everywhere in the fine cell when the whole cell
-  // lies on its side of the bisector with every other light; a half-plane holds a rectangle
-  // when it holds its four corners.
+  // The light nearest to the centre beats another everywhere in the fine cell when the whole
+  // cell lies on its side of their bisector; a half-plane holds a rectangle when it holds its
+  // four corners. Every light but one beaten so: only those two can be nearest in the cell.
   const double corner_x[4] = {x_lo, x_hi, x_lo, x_hi}, corner_y[4] = {y_lo, y_lo, y_hi, y_hi};
-  bool sole = true;
-  for (const CellLight* c = first; c < last && sole; ++c) {
-    if (c == winner) continue;
-    for (int k = 0; k < 4; ++k) {
-      const double wu = winner->u - corner_x[k], wv = winner->v - corner_y[k];
-      const double cu = c->u - corner_x[k], cv = c->v - corner_y[k];
-      sole = sole && wu * wu + wv * wv < cu * cu + cv * cv;
+  int rival = -1;
+  for (const LightBlock* b = first; b < last; ++b) {
+    for (int k = 0; k < kBlockLights && b->index[k] >= 0; ++k) {
+      if (b->index[k] == winner) continue;
+      bool beaten = true;
+      for (int c = 0; c < 4; ++c) {
+        const double wu = winner_u - corner_x[c], wv = winner_v - corner_y[c];
+        const double cu = b->u[k] - corner_x[c], cv = b->v[k] - corner_y[c];
+        beaten = beaten && wu * wu + wv * wv < cu * cu + cv * cv;
+      }
+      if (beaten) continue;
+      if (rival >= 0) {
+        f->light = f->other = kAmbiguous;
+        return;
+      }
+      rival = b->index[k];
     }
   }
-  f->light = sole ? static_cast<std::int16_t>(winner->index) : kAmbiguous;
+  f->light = static_cast<std::int16_t>(winner);
+  f->other = static_cast<std::int16_t>(rival >= 0 ? rival : winner);
 }
 
 }  // namespace beacon_landing

@@ -65,3 +65,41 @@ TEST(NearestLightField, RebuiltFieldForgetsTheEarlierLights) {
     }
   }
 }
+
+// Lights a few pixels apart, as a distant beacon row images: Voronoi edges cross many of the
+// 1 px fine cells the queries visit, which then remember two lights (or fall back to the lists
+// where three regions meet). Every answer, first query of a cell or repeated, is the brute force's.
+TEST(NearestLightField, ClusteredLightsAnswerExactlyAcrossVoronoiEdges) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> centre_u(40.0, 600.0), centre_v(40.0, 470.0), offset(-4.0, 4.0),
+      near(-7.0, 7.0);
+  NearestLightField field;
+  const double cap = 48.0;
+  for (int frame = 0; frame < 4; ++frame) {
+    std::vector<Eigen::Vector2d> lights;
+    std::vector<Eigen::Vector2d> centres;
+    for (int cluster = 0; cluster < 12; ++cluster) {
+      const Eigen::Vector2d c(centre_u(rng), centre_v(rng));
+      centres.push_back(c);
+      for (int k = 0; k < 3; ++k) lights.push_back(c + Eigen::Vector2d(offset(rng), offset(rng)));
+    }
+    field.build(lights, -10.0, -10.0, 660.0, 530.0, cap);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int q = 0; q < 6000; ++q) {
+        const Eigen::Vector2d p = centres[static_cast<size_t>(q) % centres.size()] + Eigen::Vector2d(near(rng), near(rng));
+        double best = cap;
+        int best_index = -1;
+        for (size_t i = 0; i < lights.size(); ++i) {
+          const double d = (lights[i] - p).norm();
+          if (d < best) {
+            best = d;
+            best_index = static_cast<int>(i);
+          }
+        }
+        int index = -2;
+        ASSERT_NEAR(field.nearest(p.x(), p.y(), &index), best, 1e-9) << "frame " << frame << " at " << p.transpose();
+        ASSERT_EQ(index, best_index) << "frame " << frame << " at " << p.transpose();
+      }
+    }
+  }
+}

@@ -9,9 +9,10 @@
  *
  *  The particles of a tracking filter put each beacon into the same few pixels, so queries
  *  repeat: a finer grid remembers, per fine cell and from its first query of the frame on,
- *  the one light that is nearest everywhere in it (or that none is within the cap). Most
- *  queries then cost one distance; fine cells that a Voronoi edge crosses take the lists.
- *  Queries modify that memo: one field must not be queried from two threads at once.
+ *  the one or two lights that can be nearest anywhere in it (or that none is within the cap).
+ *  Most queries then cost one or two distances; fine cells where three Voronoi regions meet
+ *  take the lists. Queries modify that memo: one field must not be queried from two threads
+ *  at once.
  */
 
 #include <Eigen/Core>
@@ -44,11 +45,16 @@ class NearestLightField {
       FineCell& f = fine_[static_cast<size_t>(fine)];
       if (f.epoch != epoch_) resolveFineCell(fine, &f);
       if (f.light >= 0) {
-        const Eigen::Vector2d& p = lights_[static_cast<size_t>(f.light)];
-        const double du = p.x() - u, dv = p.y() - v;
-        const double d2 = du * du + dv * dv;
+        // A sole light is stored twice: both candidates are taken without a branch, and which
+        // of two is nearer is data-dependent (a select, not a jump).
+        const Eigen::Vector2d& a = lights_[static_cast<size_t>(f.light)];
+        const Eigen::Vector2d& b = lights_[static_cast<size_t>(f.other)];
+        const double au = a.x() - u, av = a.y() - v, bu = b.x() - u, bv = b.y() - v;
+        const double a2 = au * au + av * av, b2 = bu * bu + bv * bv;
+        const bool b_nearer = b2 < a2;
+        const double d2 = b_nearer ? b2 : a2;
         if (!(d2 < cap_sq_)) return cap_sq_;
-        *index = f.light;
+        *index = b_nearer ? f.other : f.light;
         return d2;
       }
       if (f.light == kNoLight) return cap_sq_;
@@ -75,7 +81,7 @@ class NearestLightField {
       // nearer than the block's first bound. Within a block all four distances are taken
       // without a branch (the compiler vectorises them), so the exit mispredicts once per
       // query, not once per light.
-      if (b->first_near_sq >= best) break;
+      if (b->near_sq[0] >= best) break;
       double d2[kBlockLights];
       for (int k = 0; k < kBlockLights; ++k) {
         const double du = b->u[k] - u, dv = b->v[k] - v;
@@ -97,32 +103,33 @@ class NearestLightField {
   int cols_ = 0, rows_ = 0;
   std::vector<Eigen::Vector2d> lights_;
   std::vector<double> bound_sq_;   // per cell: squared upper bound of the nearest distance
-  /*! A light that can be nearest somewhere in a cell; near_sq is its squared distance to the
-   *  cell's rectangle. */
-  struct CellLight {
-    double u, v, near_sq;
-    int index;
+  /*! A light within the cap of a cell, found by the build's one geometric pass; near_sq is its
+   *  squared distance to the cell's rectangle. */
+  struct Candidate {
+    int cell, light;
+    double near_sq;
   };
+  std::vector<Candidate> candidates_;
   static constexpr int kBlockLights = 4;
-  /*! Four consecutive lights of a cell's list, coordinates side by side so that a query takes
-   *  their distances in one vectorised step. A list is padded to whole blocks with lights too
-   *  far away to ever win. */
+  /*! Four consecutive lights of a cell's list (the lights that can be nearest somewhere in the
+   *  cell, nearest to the cell first), coordinates side by side so that a query takes their
+   *  distances in one vectorised step. A list is padded to whole blocks with lights too far
+   *  away to ever win (index -1). */
   struct LightBlock {
     double u[kBlockLights], v[kBlockLights];
     int index[kBlockLights];
-    double first_near_sq;
+    double near_sq[kBlockLights];  // to the cell's rectangle
   };
-  std::vector<int> cell_start_;         // CSR offsets into cell_lights_, cols * rows + 1 entries
-  std::vector<CellLight> cell_lights_;  // per cell, nearest to the cell first
-  std::vector<int> block_start_;        // CSR offsets into blocks_, cols * rows + 1 entries
-  std::vector<LightBlock> blocks_;      // cell_lights_ regrouped in blocks, for the queries
-  std::vector<int> fill_cursor_;
+  std::vector<int> block_start_;    // CSR offsets into blocks_, cols * rows + 1 entries
+  std::vector<LightBlock> blocks_;  // every cell's list, the one layout of build and queries
+  std::vector<int> fill_count_;     // per cell: lights placed so far
 
-  /*! Per fine cell: the build it was resolved in, and its sole light (an index into lights_),
-   *  kNoLight when every point of it is beyond the cap, or kAmbiguous. */
+  /*! Per fine cell: the build it was resolved in, and the lights (indices into lights_) that
+   *  can be nearest in it, other == light when one is; light is kNoLight when every point of
+   *  the cell is beyond the cap, kAmbiguous when more than two lights can be nearest. */
   struct FineCell {
     std::uint16_t epoch;
-    std::int16_t light;
+    std::int16_t light, other;
   };
   static constexpr int kFinePerCell = 12;  // per coarse cell and axis: 1 px at the default cap
   static constexpr std::int16_t kNoLight = -1, kAmbiguous = -2;
@@ -132,7 +139,7 @@ class NearestLightField {
   bool memo_enabled_ = false;  // light indices must fit a FineCell
   mutable std::vector<FineCell> fine_;
 
-  /*! Works out a fine cell's sole light from its coarse cell's list (see the file comment). */
+  /*! Works out a fine cell's lights from its coarse cell's list (see the file comment). */
   void resolveFineCell(int fine, FineCell* f) const;
 };
 
