@@ -25,6 +25,15 @@ inline double smallCos(double a) {
   const double a2 = a * a;
   return 1.0 - a2 * (0.5 - a2 * (1.0 / 24.0));
 }
+
+// Bits set in a word. The generic x86-64 target has no popcnt instruction, and the builtin's
+// library call cost more than this.
+inline int bitCount(std::uint64_t x) {
+  x -= (x >> 1) & 0x5555555555555555ull;
+  x = (x & 0x3333333333333333ull) + ((x >> 2) & 0x3333333333333333ull);
+  x = (x + (x >> 4)) & 0x0F0F0F0F0F0F0F0Full;
+  return static_cast<int>((x * 0x0101010101010101ull) >> 56);
+}
 }  // namespace
 
 void BeaconLikelihood::prepare(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera,
@@ -32,29 +41,32 @@ void BeaconLikelihood::prepare(const CameraModel& camera, const Eigen::Isometry3
   camera_ = &camera;
   roll_ = roll;
   pitch_ = pitch;
-  const Eigen::Matrix3d k_camera = camera.K() * base_to_camera.linear().transpose();
-  k_camera_roll_ = k_camera * rotationFromYawPitchRoll(0.0, 0.0, roll).transpose();
-  pitch_t_ = rotationFromYawPitchRoll(0.0, pitch, 0.0).transpose();
-  k_camera_offset_ = k_camera * base_to_camera.translation();
+  roll_sc_ = SinCos{std::sin(roll), std::cos(roll)};
+  pitch_sc_ = SinCos{std::sin(pitch), std::cos(pitch)};
+  k_camera_ = camera.K() * base_to_camera.linear().transpose();
+  k_camera_offset_ = k_camera_ * base_to_camera.translation();
 }
 
 Eigen::Matrix3d BeaconLikelihood::homography(double x, double y, double z, double yaw, double roll_offset,
                                              double pitch_offset) const {
   // Camera point of beacon b = (bx, by, 0) seen from T:
-  //   K R_bc^T (R^T Rz(-yaw) (b - T) - t_bc),  R = Ry(pitch) E Rx(roll).
+  //   K R_bc^T (R^T Rz(-yaw) (b - T) - t_bc),  R = Ry(pitch + pitch offset) Rx(roll + roll offset),
+  // the angles' sines and cosines by the addition theorems. M = R^T Rz(-yaw) [e1 e2 -T] is
+  // written out (its zeros skipped): one 3x3 product per particle, not three.
   const SinCos yaw_sc = fastSinCos(yaw);
   const double c = yaw_sc.cos, s = yaw_sc.sin;
-  Eigen::Matrix3d g;
-  g << c, s, -(c * x + s * y),  //
-      -s, c, s * x - c * y,     //
-      0.0, 0.0, -z;
-  const double cp = smallCos(pitch_offset), sp = smallSin(pitch_offset);
-  const double cr = smallCos(roll_offset), sr = smallSin(roll_offset);
-  Eigen::Matrix3d e_t;  // E^T
-  e_t << cp, 0.0, -sp,       //
-      sp * sr, cr, cp * sr,  //
-      sp * cr, -sr, cp * cr;
-  Eigen::Matrix3d h = k_camera_roll_ * (e_t * (pitch_t_ * g));
+  const double gx = -(c * x + s * y), gy = s * x - c * y;
+  const double cro = smallCos(roll_offset), sro = smallSin(roll_offset);
+  const double cpo = smallCos(pitch_offset), spo = smallSin(pitch_offset);
+  const double cr = roll_sc_.cos * cro - roll_sc_.sin * sro, sr = roll_sc_.sin * cro + roll_sc_.cos * sro;
+  const double cp = pitch_sc_.cos * cpo - pitch_sc_.sin * spo, sp = pitch_sc_.sin * cpo + pitch_sc_.cos * spo;
+  // R^T = [cp 0 -sp; sp*sr cr cp*sr; sp*cr -sr cp*cr]
+  const double spsr = sp * sr, spcr = sp * cr, cpsr = cp * sr, cpcr = cp * cr;
+  Eigen::Matrix3d m;
+  m << c * cp, s * cp, gx * cp + z * sp,                                 //
+      c * spsr - s * cr, s * spsr + c * cr, gx * spsr + gy * cr - z * cpsr,  //
+      c * spcr + s * sr, s * spcr - c * sr, gx * spcr - gy * sr - z * cpcr;
+  Eigen::Matrix3d h = k_camera_ * m;
   h.col(2) -= k_camera_offset_;
   return h;
 }
@@ -124,7 +136,7 @@ void BeaconLikelihood::accumulate(const NearestLightField& field, const Likeliho
     }
     double total = 0.0;  // summed in beacon order, as a scalar loop would
     for (int b = 0; b < beacon_count; ++b) total += cost[b];
-    const int unexplained = claimable - __builtin_popcountll(claimed);
+    const int unexplained = claimable - bitCount(claimed);
     particles->log_weight[i] -= lp.gain * (total + lp.unexplained_light_cost * unexplained);
   }
 }

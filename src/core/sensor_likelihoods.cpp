@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "beacon_landing/core/fast_sincos.hpp"
 #include "beacon_landing/core/geometry.hpp"
 
 namespace beacon_landing {
@@ -34,7 +35,7 @@ bool AltimeterLikelihood::accumulate(const RangeSample& range, double roll, doub
   const double inv_cos = 1.0 / -axis.z();
   const int n = p->size();
   for (int i = 0; i < n; ++i) {
-    const double z_then = p->z[i] - p->speed[i] * std::sin(p->climb[i]) * dt_to_frame;
+    const double z_then = p->z[i] - p->speed[i] * fastSinCos(p->climb[i]).sin * dt_to_frame;
     const double predicted = (z_then + sensor_height_offset) * inv_cos;
     const double r = (range.range - predicted) / sigma;
     p->log_weight[i] += std::max(log_inlier - 0.5 * r * r, log_outlier);

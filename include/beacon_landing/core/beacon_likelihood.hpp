@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "beacon_landing/core/camera_model.hpp"
+#include "beacon_landing/core/fast_sincos.hpp"
 #include "beacon_landing/core/nearest_light_field.hpp"
 #include "beacon_landing/core/particle_set.hpp"
 
@@ -72,11 +73,12 @@ class BeaconLikelihood {
   // Per-particle scratch of accumulate(), one entry per beacon.
   mutable std::vector<double> depth_, ideal_u_, ideal_v_, distance_sq_, cost_;
   const CameraModel* camera_ = nullptr;
-  // The body's rotation is Ry(pitch) * E * Rx(roll), E = Ry(pitch offset) * Rx(roll offset).
+  // The body's rotation is Ry(pitch) * E * Rx(roll), E = Ry(pitch offset) * Rx(roll offset),
+  // which is Ry(pitch + pitch offset) * Rx(roll + roll offset): the offsets add to the angles.
   double roll_ = 0.0, pitch_ = 0.0;
-  Eigen::Matrix3d k_camera_roll_ = Eigen::Matrix3d::Identity();  // K * R_bc^T * Rx(roll)^T
-  Eigen::Matrix3d pitch_t_ = Eigen::Matrix3d::Identity();        // Ry(pitch)^T
-  Eigen::Vector3d k_camera_offset_ = Eigen::Vector3d::Zero();    // K * R_bc^T * t_bc
+  SinCos roll_sc_{0.0, 1.0}, pitch_sc_{0.0, 1.0};
+  Eigen::Matrix3d k_camera_ = Eigen::Matrix3d::Identity();     // K * R_bc^T
+  Eigen::Vector3d k_camera_offset_ = Eigen::Vector3d::Zero();  // K * R_bc^T * t_bc
   // Reused by match() so that scoring the estimate does not allocate per frame.
   mutable std::vector<Eigen::Vector2d> match_ideal_;
   mutable std::vector<bool> match_visible_;
