@@ -9,6 +9,17 @@
 
 namespace beacon_landing {
 
+namespace {
+/*! sum += (weight d) d^T. */
+template <int N>
+inline void addOuter(double weight, const double (&d)[N], double (&sum)[N][N]) {
+  double wd[N];
+  for (int r = 0; r < N; ++r) wd[r] = weight * d[r];
+  for (int r = 0; r < N; ++r)
+    for (int c = 0; c < N; ++c) sum[r][c] += wd[r] * d[c];
+}
+}  // namespace
+
 void ParticleSet::resize(int count) {
   for (auto* v : {&x, &y, &z, &yaw, &track, &climb, &speed, &roll_offset, &pitch_offset, &log_weight})
     v->assign(count, 0.0);
@@ -113,7 +124,9 @@ CloudMoments ParticleSet::moments(double mode_radius_m) const {
     }
   }
   // One pass for the trigonometry: the velocity of each particle, and the yaw on the circle.
+  // Sums in scalars, not Eigen temporaries (each cost a store-forwarding stall).
   double sin_sum = 0.0, cos_sum = 0.0;
+  double position[3] = {}, offset[2] = {}, velocity[3] = {};
   for (int i = 0; i < n; ++i) {
     if (w[i] == 0.0) continue;
     const SinCos c = fastSinCos(climb[i]), t = fastSinCos(track[i]), a = fastSinCos(yaw[i]);
@@ -123,30 +136,42 @@ CloudMoments ParticleSet::moments(double mode_radius_m) const {
     velocity_z_[i] = s * c.sin;
     sin_sum += w[i] * a.sin;
     cos_sum += w[i] * a.cos;
-    m.position += w[i] * Eigen::Vector3d(x[i], y[i], z[i]);
-    m.attitude_offset += w[i] * Eigen::Vector2d(roll_offset[i], pitch_offset[i]);
-    m.velocity += w[i] * Eigen::Vector3d(velocity_x_[i], velocity_y_[i], velocity_z_[i]);
+    position[0] += w[i] * x[i];
+    position[1] += w[i] * y[i];
+    position[2] += w[i] * z[i];
+    offset[0] += w[i] * roll_offset[i];
+    offset[1] += w[i] * pitch_offset[i];
+    velocity[0] += w[i] * velocity_x_[i];
+    velocity[1] += w[i] * velocity_y_[i];
+    velocity[2] += w[i] * velocity_z_[i];
   }
+  m.position = Eigen::Vector3d(position[0], position[1], position[2]);
+  m.attitude_offset = Eigen::Vector2d(offset[0], offset[1]);
+  m.velocity = Eigen::Vector3d(velocity[0], velocity[1], velocity[2]);
   m.yaw = std::atan2(sin_sum, cos_sum);
-  Eigen::Matrix4d pose_cov = Eigen::Matrix4d::Zero();
-  Eigen::Matrix3d vel_cov = Eigen::Matrix3d::Zero();
-  Eigen::Matrix2d offset_cov = Eigen::Matrix2d::Zero();
+  // Second pass, the covariances: element (r, c) sums (w d_r) d_c, as Eigen's outer product
+  // does, in scalars for the same reason.
+  double pose_cov[4][4] = {}, vel_cov[3][3] = {}, offset_cov[2][2] = {};
   for (int i = 0; i < n; ++i) {
     if (w[i] == 0.0) continue;
     // Yaw deviations are taken on the circle so a cloud straddling +-pi is not torn apart.
     // remainder() is exact, so the common in-range case may skip it without changing a bit.
     const double yaw_offset = yaw[i] - m.yaw;
-    const Eigen::Vector4d d(x[i] - m.position.x(), y[i] - m.position.y(), z[i] - m.position.z(),
-                            std::abs(yaw_offset) < kPi ? yaw_offset : std::remainder(yaw_offset, 2.0 * kPi));
-    pose_cov.noalias() += w[i] * d * d.transpose();
-    const Eigen::Vector3d dv = Eigen::Vector3d(velocity_x_[i], velocity_y_[i], velocity_z_[i]) - m.velocity;
-    vel_cov.noalias() += w[i] * dv * dv.transpose();
-    const Eigen::Vector2d da = Eigen::Vector2d(roll_offset[i], pitch_offset[i]) - m.attitude_offset;
-    offset_cov.noalias() += w[i] * da * da.transpose();
+    const double d[4] = {x[i] - m.position.x(), y[i] - m.position.y(), z[i] - m.position.z(),
+                         std::abs(yaw_offset) < kPi ? yaw_offset : std::remainder(yaw_offset, 2.0 * kPi)};
+    const double dv[3] = {velocity_x_[i] - m.velocity.x(), velocity_y_[i] - m.velocity.y(),
+                          velocity_z_[i] - m.velocity.z()};
+    const double da[2] = {roll_offset[i] - m.attitude_offset.x(), pitch_offset[i] - m.attitude_offset.y()};
+    addOuter(w[i], d, pose_cov);
+    addOuter(w[i], dv, vel_cov);
+    addOuter(w[i], da, offset_cov);
   }
-  m.pose_covariance = pose_cov;
-  m.velocity_covariance = vel_cov;
-  m.attitude_offset_covariance = offset_cov;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m.pose_covariance(r, c) = pose_cov[r][c];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m.velocity_covariance(r, c) = vel_cov[r][c];
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 2; ++c) m.attitude_offset_covariance(r, c) = offset_cov[r][c];
   return m;
 }
 
