@@ -6,6 +6,25 @@
 
 using beacon_landing::NearestLightField;
 
+namespace {
+/*! The field's answer at \p q, distance and index, must be the brute force's. */
+void expectBruteForceAnswer(const NearestLightField& field, const std::vector<Eigen::Vector2d>& lights,
+                            const Eigen::Vector2d& q, double cap, int frame) {
+  double best = cap;
+  int best_index = -1;
+  for (size_t i = 0; i < lights.size(); ++i) {
+    const double d = (lights[i] - q).norm();
+    if (d < best) {
+      best = d;
+      best_index = static_cast<int>(i);
+    }
+  }
+  int index = -2;
+  ASSERT_NEAR(field.nearest(q.x(), q.y(), &index), best, 1e-9) << "frame " << frame << " at " << q.transpose();
+  ASSERT_EQ(index, best_index) << "frame " << frame << " at " << q.transpose();
+}
+}  // namespace
+
 TEST(NearestLightField, EqualsBruteForceUpToTheCap) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-20.0, 660.0), v(-20.0, 530.0);
@@ -49,18 +68,8 @@ TEST(NearestLightField, RebuiltFieldForgetsTheEarlierLights) {
     for (int pass = 0; pass < 3; ++pass) {
       for (const Eigen::Vector2d& centre : queries) {
         const Eigen::Vector2d q = centre + Eigen::Vector2d(jitter(rng), jitter(rng));
-        double best = cap;
-        int best_index = -1;
-        for (size_t i = 0; i < lights.size(); ++i) {
-          const double d = (lights[i] - q).norm();
-          if (d < best) {
-            best = d;
-            best_index = static_cast<int>(i);
-          }
-        }
-        int index = -2;
-        ASSERT_NEAR(field.nearest(q.x(), q.y(), &index), best, 1e-9) << "frame " << frame << " at " << q.transpose();
-        ASSERT_EQ(index, best_index) << "frame " << frame << " at " << q.transpose();
+        expectBruteForceAnswer(field, lights, q, cap, frame);
+        if (HasFatalFailure()) return;
       }
     }
   }
@@ -87,18 +96,8 @@ TEST(NearestLightField, ClusteredLightsAnswerExactlyAcrossVoronoiEdges) {
     for (int pass = 0; pass < 2; ++pass) {
       for (int q = 0; q < 6000; ++q) {
         const Eigen::Vector2d p = centres[static_cast<size_t>(q) % centres.size()] + Eigen::Vector2d(near(rng), near(rng));
-        double best = cap;
-        int best_index = -1;
-        for (size_t i = 0; i < lights.size(); ++i) {
-          const double d = (lights[i] - p).norm();
-          if (d < best) {
-            best = d;
-            best_index = static_cast<int>(i);
-          }
-        }
-        int index = -2;
-        ASSERT_NEAR(field.nearest(p.x(), p.y(), &index), best, 1e-9) << "frame " << frame << " at " << p.transpose();
-        ASSERT_EQ(index, best_index) << "frame " << frame << " at " << p.transpose();
+        expectBruteForceAnswer(field, lights, p, cap, frame);
+        if (HasFatalFailure()) return;
       }
     }
   }
