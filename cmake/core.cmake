@@ -10,6 +10,7 @@ add_library(beacon_landing_core
   src/core/sensor_likelihoods.cpp
   src/core/pose_refiner.cpp
   src/core/pose_hypotheses.cpp
+  src/core/prior_track.cpp
   src/core/position_smoother.cpp
   src/core/imu_buffer.cpp
   src/core/saturation_analyzer.cpp

@@ -99,7 +99,10 @@ filter:
                             # to the best one.
   min_mode_mass: 0.8        # default 0.8. Weight that mode must hold for a frame to be usable.
   acquire_frames: 5         # default 5 usable frames in a row to declare TRACKING.
-  reseed_frames: 10         # default 10 poor frames in a row (with beacons) before re-seeding.
+  reseed_frames: 10         # default 10 poor frames in a row (with beacons) before re-seeding:
+                            # while initialising, from the prior carried forward by the prior
+                            # motion above (its sigmas grown with time); after a loss, around
+                            # the estimate, lost_spread_growth times its sigma.
   lost_spread_growth: 2.0   # default 2. Re-seed spread after LOST, multiple of the last sigma.
   imu_timeout_s: 1.0        # default 1 s. Coast without IMU this long, then LOST.
   imu_max_extrapolation_s: 0.1   # default 0.1 s. The core skips images further than this ahead

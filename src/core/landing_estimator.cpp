@@ -12,6 +12,7 @@
 #include "beacon_landing/core/particle_set.hpp"
 #include "beacon_landing/core/pose_hypotheses.hpp"
 #include "beacon_landing/core/pose_refiner.hpp"
+#include "beacon_landing/core/prior_track.hpp"
 #include "beacon_landing/core/position_smoother.hpp"
 #include "beacon_landing/core/sensor_likelihoods.hpp"
 
@@ -85,8 +86,14 @@ class LandingEstimator::Impl {
     refinement_ = RefinementResult();
     smoother_.reset();
     const PriorConfig& p = config_.prior;
-    seed(Eigen::Vector3d(p.x, p.y, p.z), p.yaw_rad,
-         Eigen::Vector4d(p.sigma_xy, p.sigma_xy, p.sigma_z, p.sigma_yaw_rad), false);
+    startFromPrior(Eigen::Vector3d(p.x, p.y, p.z), p.yaw_rad,
+                   Eigen::Vector4d(p.sigma_xy, p.sigma_xy, p.sigma_z, p.sigma_yaw_rad));
+  }
+
+  /*! A new prior (start, initialpose): a fresh cloud from it, and where to start again from. */
+  void startFromPrior(const Eigen::Vector3d& position, double yaw, const Eigen::Vector4d& sigma) {
+    seed(position, yaw, sigma, false);
+    prior_track_.start(position, yaw, sigma);
   }
 
   /*! Draws a fresh cloud; \p keep_motion keeps each particle's own track, climb, speed and
@@ -204,6 +211,7 @@ class LandingEstimator::Impl {
     const double imu_yaw = imu_ypr.yaw;
     const double yaw_change = has_previous_yaw_ && imu_fresh ? wrapAngle(imu_yaw - previous_imu_yaw_) : 0.0;
     const double dt = last_frame_stamp_ >= 0.0 ? image.stamp - last_frame_stamp_ : 0.0;
+    prior_track_.advance(image.stamp, yaw_change);
 
     // Detection, in ideal pixels, and the nearest-light field over the ideal image.
     detector_.detect(image, &detections_);
@@ -392,20 +400,23 @@ class LandingEstimator::Impl {
     }
   }
 
-  /*! Lights are in view but the cloud does not explain them: spread it out again around where
-   *  it believes it is, at least as wide as the prior while still initialising. */
+  /*! Lights are in view but the cloud does not explain them: spread it out again. While still
+   *  initialising, from the prior carried forward (far out, on a nearly flat likelihood, the
+   *  cloud may have wandered off along the runway, its attitude offsets with it); after a loss,
+   *  around where it believes it is, keeping each particle's motion. */
   void reseedAroundEstimate() {
-    const Eigen::Matrix4d& c = moments_.pose_covariance;
-    const double growth = config_.filter.lost_spread_growth;
-    Eigen::Vector4d sigma(std::max(kReseedMinSigmaXyM, growth * std::sqrt(c(0, 0))),
-                          std::max(kReseedMinSigmaXyM, growth * std::sqrt(c(1, 1))),
-                          std::max(kReseedMinSigmaZM, growth * std::sqrt(c(2, 2))),
-                          std::max(kReseedMinSigmaYawRad, growth * std::sqrt(c(3, 3))));
     if (state_ == EstimatorState::kInitializing) {
-      const PriorConfig& p = config_.prior;
-      sigma = sigma.cwiseMax(Eigen::Vector4d(p.sigma_xy, p.sigma_xy, p.sigma_z, p.sigma_yaw_rad));
+      const PriorPose prior = prior_track_.now(config_.filter);
+      seed(prior.position, prior.yaw, prior.sigma, false);
+    } else {
+      const Eigen::Matrix4d& c = moments_.pose_covariance;
+      const double growth = config_.filter.lost_spread_growth;
+      const Eigen::Vector4d sigma(std::max(kReseedMinSigmaXyM, growth * std::sqrt(c(0, 0))),
+                                  std::max(kReseedMinSigmaXyM, growth * std::sqrt(c(1, 1))),
+                                  std::max(kReseedMinSigmaZM, growth * std::sqrt(c(2, 2))),
+                                  std::max(kReseedMinSigmaYawRad, growth * std::sqrt(c(3, 3))));
+      seed(moments_.position, moments_.yaw, sigma, true);
     }
-    seed(moments_.position, moments_.yaw, sigma, true);
     reseeded_ = true;
   }
 
@@ -510,6 +521,7 @@ class LandingEstimator::Impl {
   PoseRefiner refiner_;
   RefinementResult refinement_;
   PositionSmoother smoother_;
+  PriorTrack prior_track_;
   RangeSample range_;
   MagneticSample magnetic_;
   bool has_range_ = false, has_magnetic_ = false;
@@ -540,7 +552,7 @@ InputVerdict LandingEstimator::processImage(const GreyImageView& image, FrameRes
   return impl_->processImage(image, result);
 }
 void LandingEstimator::reseed(const Eigen::Vector3d& position, double yaw_rad, const Eigen::Vector4d& sigma) {
-  impl_->seed(position, yaw_rad, sigma, false);
+  impl_->startFromPrior(position, yaw_rad, sigma);
   impl_->state_ = EstimatorState::kInitializing;
   impl_->usable_streak_ = impl_->poor_streak_ = 0;
 }
