@@ -99,7 +99,10 @@ filter:
                             # to the best one.
   min_mode_mass: 0.8        # default 0.8. Weight that mode must hold for a frame to be usable.
   acquire_frames: 5         # default 5 usable frames in a row to declare TRACKING.
-  reseed_frames: 10         # default 10 poor frames in a row (with beacons) before re-seeding.
+  reseed_frames: 10         # default 10 poor frames in a row (with beacons) before re-seeding:
+                            # while initialising, from the prior carried forward by the prior
+                            # motion above (its sigmas grown with time); after a loss, around
+                            # the estimate, lost_spread_growth times its sigma.
   lost_spread_growth: 2.0   # default 2. Re-seed spread after LOST, multiple of the last sigma.
   imu_timeout_s: 1.0        # default 1 s. Coast without IMU this long, then LOST.
   imu_max_extrapolation_s: 0.1   # default 0.1 s. The core skips images further than this ahead
@@ -110,7 +113,11 @@ filter:
   attitude_sigma_deg: 0.5   # default 0.5 deg. Sigma of that error, each axis.
   attitude_offset_time_constant_s: 60.0  # default 60 s. Correlation time of that error (it wanders
                             # by attitude_sigma_deg over about this time, never beyond 5 deg).
-  centroid_sigma_px: 0.3    # default 0.3 px. Detector centroid noise assumed by the refinement.
+  centroid_sigma_px: 0.15   # default 0.15 px. Detector centroid noise assumed by the refinement:
+                            # the simulator's is 0.08 px, this leaves room for lens-model and blob
+                            # errors. Smaller trusts the lights more against the attitude prior (far
+                            # out the fix converges faster) but 0.1 made the covariance
+                            # overconfident (7-10 % of frames beyond 3 sigma); 0.3 converged slower.
   refine_prior_inflation: 4.0    # default 4. Scale of the particle covariance used as its prior.
   smooth_position: true     # default true. Publish a Kalman filter over the refined positions,
                             # moved frame to frame by the cloud's velocity: far out it averages the
