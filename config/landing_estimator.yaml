@@ -113,11 +113,12 @@ filter:
   attitude_sigma_deg: 0.5   # default 0.5 deg. Sigma of that error, each axis.
   attitude_offset_time_constant_s: 60.0  # default 60 s. Correlation time of that error (it wanders
                             # by attitude_sigma_deg over about this time, never beyond 5 deg).
-  centroid_sigma_px: 0.2    # default 0.2 px. Detector centroid noise assumed by the refinement:
-                            # the simulator's is 0.08 px, this leaves room for lens-model and blob
-                            # errors. Smaller trusts the lights more against the attitude prior (far
-                            # out the fix converges faster), but 0.15 put 8-13 % of the 500 m
-                            # band's heights beyond 3 sigma; 0.3 converged seconds later.
+  centroid_sigma_px: 0.3    # default 0.3 px. Detector centroid noise assumed by the refinement
+                            # (the simulator's is 0.08 px; the rest is room for lens-model and blob
+                            # errors). Smaller trusts the lights more against the attitude prior:
+                            # 0.2 converged seconds sooner from 1000 m but let roll, which the
+                            # lights tell least far out, wander 1.3 deg; 0.15 also put 8-13 % of
+                            # the 500 m band's heights beyond 3 sigma.
   refine_prior_inflation: 4.0    # default 4. Scale of the particle covariance used as its prior.
   smooth_position: true     # default true. Publish a Kalman filter over the refined positions,
                             # moved frame to frame by the cloud's velocity: far out it averages the

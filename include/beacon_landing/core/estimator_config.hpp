@@ -65,7 +65,7 @@ struct FilterConfig {
   bool refine = true;                 // filter/refine: Gauss-Newton polish of the estimate on the associated beacons
   double attitude_sigma_deg = 0.5;    // filter/attitude_sigma_deg: sigma of the IMU's roll/pitch error (a particle state)
   double attitude_offset_time_constant_s = 60.0;  // filter/attitude_offset_time_constant_s: its correlation time
-  double centroid_sigma_px = 0.2;     // filter/centroid_sigma_px: detector centroid noise for the refinement
+  double centroid_sigma_px = 0.3;     // filter/centroid_sigma_px: detector centroid noise for the refinement
   bool smooth_position = true;        // filter/smooth_position: Kalman filter over the refined positions (position_smoother.hpp)
   double smoother_diffusion_m2ps = 0.5;  // filter/smoother_diffusion_m2ps: its random walk beyond the cloud's velocity
   double refine_prior_inflation = 4.0;  // filter/refine_prior_inflation: PF covariance scale used as the refinement's prior
