@@ -110,10 +110,8 @@ class LandingEstimator::Impl {
         particles_.track[i] = drawInitialTrack();
         particles_.climb[i] = degToRad(f.initial_climb_deg + f.initial_climb_sigma_deg * rng_.gaussian());
         particles_.speed[i] = std::max(0.0, f.initial_speed_mps + f.initial_speed_sigma_mps * rng_.gaussian());
-        particles_.roll_offset[i] =
-            std::clamp(attitude_sigma * rng_.gaussian(), -kMaxAttitudeOffsetRad, kMaxAttitudeOffsetRad);
-        particles_.pitch_offset[i] =
-            std::clamp(attitude_sigma * rng_.gaussian(), -kMaxAttitudeOffsetRad, kMaxAttitudeOffsetRad);
+        particles_.roll_offset[i] = clampAttitudeOffset(attitude_sigma * rng_.gaussian());
+        particles_.pitch_offset[i] = clampAttitudeOffset(attitude_sigma * rng_.gaussian());
       }
       particles_.log_weight[i] = 0.0;
       particles_.weight[i] = 1.0 / particles_.size();

@@ -43,10 +43,8 @@ void MotionModel::predict(double dt, double yaw_change, double noise_scale, Part
     p->x[i] += horizontal * track_sc.cos + position_sigma * rng->gaussian();
     p->y[i] += horizontal * track_sc.sin + position_sigma * rng->gaussian();
     p->z[i] += speed * climb_sc.sin * dt + position_sigma * rng->gaussian();
-    p->roll_offset[i] = std::clamp(offset_decay * p->roll_offset[i] + offset_sigma * rng->gaussian(),
-                                   -kMaxAttitudeOffsetRad, kMaxAttitudeOffsetRad);
-    p->pitch_offset[i] = std::clamp(offset_decay * p->pitch_offset[i] + offset_sigma * rng->gaussian(),
-                                    -kMaxAttitudeOffsetRad, kMaxAttitudeOffsetRad);
+    p->roll_offset[i] = clampAttitudeOffset(offset_decay * p->roll_offset[i] + offset_sigma * rng->gaussian());
+    p->pitch_offset[i] = clampAttitudeOffset(offset_decay * p->pitch_offset[i] + offset_sigma * rng->gaussian());
   }
 }
 
@@ -67,10 +65,8 @@ void MotionModel::roughen(const CloudMoments& m, ParticleSet* p, FastRandom* rng
     p->y[i] += sy * rng->gaussian();
     p->z[i] += sz * rng->gaussian();
     p->yaw[i] = wrapAngle(p->yaw[i] + syaw * rng->gaussian());
-    p->roll_offset[i] = std::clamp(p->roll_offset[i] + sroll * rng->gaussian(), -kMaxAttitudeOffsetRad,
-                                   kMaxAttitudeOffsetRad);
-    p->pitch_offset[i] = std::clamp(p->pitch_offset[i] + spitch * rng->gaussian(), -kMaxAttitudeOffsetRad,
-                                    kMaxAttitudeOffsetRad);
+    p->roll_offset[i] = clampAttitudeOffset(p->roll_offset[i] + sroll * rng->gaussian());
+    p->pitch_offset[i] = clampAttitudeOffset(p->pitch_offset[i] + spitch * rng->gaussian());
   }
 }
 

@@ -2,7 +2,6 @@
 
 #include <opencv2/calib3d.hpp>
 
-
 #include "beacon_landing/core/beacon_likelihood.hpp"
 #include "synthetic_scene.hpp"
 

@@ -14,6 +14,7 @@
  */
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <vector>
 
 #include "beacon_landing/core/fast_random.hpp"
@@ -24,6 +25,9 @@ namespace beacon_landing {
 /*! Bound of the attitude offsets: an attitude solution off by more than this is broken, not
  *  biased; the bound also keeps the likelihood's small-angle series exact to 1e-7. */
 constexpr double kMaxAttitudeOffsetRad = degToRad(5.0);
+inline double clampAttitudeOffset(double offset) {
+  return std::clamp(offset, -kMaxAttitudeOffsetRad, kMaxAttitudeOffsetRad);
+}
 
 /*! Weighted mean and covariance of the cloud; yaw and track use circular statistics. */
 struct CloudMoments {
