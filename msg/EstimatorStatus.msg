@@ -33,7 +33,7 @@ uint8 integrity_verdict
 string integrity_verdict_name
 float32 matched_fraction              # matched / visible beacons under the estimate
 float32 residual_chi_square           # sum of squared residuals / integrity/residual_sigma_px^2
-uint32 residual_degrees_of_freedom    # 2 per matched beacon minus 6
+uint32 residual_degrees_of_freedom    # 2 per matched light minus 6 (beacons merged into one light: one)
 float32 residual_chi_square_threshold # at integrity/false_alarm_probability
 float32 rms_residual_px
 float32 horizontal_protection_level_m # at integrity/confidence

@@ -89,7 +89,11 @@ IntegrityResult IntegrityMonitor::evaluate(bool tracking, double tracking_for_s,
   IntegrityResult r;
   const Eigen::Isometry3d camera_from_runway = (runway_to_base * base_to_camera).inverse();
   const double radius2 = match_radius_px * match_radius_px;
-  double squared_residuals = 0.0;
+  // Far out a row's far beacons fall within a pixel or two of each other and the detector sees
+  // one light: a light nearest to several beacons is tested against the mean of their
+  // projections, 2 degrees of freedom per light, not a residual of half their separation each.
+  claimants_.assign(ideal_lights.size(), 0);
+  claimed_sum_.assign(ideal_lights.size(), Eigen::Vector2d::Zero());
   for (const Eigen::Vector2d& beacon : beacons) {
     const Eigen::Vector3d p = camera_from_runway * Eigen::Vector3d(beacon.x(), beacon.y(), 0.0);
     if (!(p.z() > 0.0)) continue;
@@ -97,15 +101,30 @@ IntegrityResult IntegrityMonitor::evaluate(bool tracking, double tracking_for_s,
     if (!camera.idealIsInImage(ideal.x(), ideal.y())) continue;
     ++r.visible_beacons;
     double nearest2 = std::numeric_limits<double>::infinity();
-    for (const Eigen::Vector2d& light : ideal_lights) nearest2 = std::min(nearest2, (light - ideal).squaredNorm());
+    size_t nearest = 0;
+    for (size_t i = 0; i < ideal_lights.size(); ++i) {
+      const double d2 = (ideal_lights[i] - ideal).squaredNorm();
+      if (d2 < nearest2) {
+        nearest2 = d2;
+        nearest = i;
+      }
+    }
     if (nearest2 > radius2) continue;
     ++r.matched_beacons;
-    squared_residuals += nearest2;
+    ++claimants_[nearest];
+    claimed_sum_[nearest] += ideal;
+  }
+  double squared_residuals = 0.0;
+  int matched_lights = 0;
+  for (size_t i = 0; i < ideal_lights.size(); ++i) {
+    if (claimants_[i] == 0) continue;
+    ++matched_lights;
+    squared_residuals += (ideal_lights[i] - claimed_sum_[i] / claimants_[i]).squaredNorm();
   }
   r.matched_fraction = r.visible_beacons > 0 ? static_cast<double>(r.matched_beacons) / r.visible_beacons : 0.0;
-  r.rms_residual_px = r.matched_beacons > 0 ? std::sqrt(squared_residuals / r.matched_beacons) : 0.0;
+  r.rms_residual_px = matched_lights > 0 ? std::sqrt(squared_residuals / matched_lights) : 0.0;
   r.chi_square = squared_residuals / (config_.residual_sigma_px * config_.residual_sigma_px);
-  r.degrees_of_freedom = std::max(0, 2 * r.matched_beacons - kPoseParameters);
+  r.degrees_of_freedom = std::max(0, 2 * matched_lights - kPoseParameters);
   r.chi_square_threshold = chiSquareThreshold(r.degrees_of_freedom);
 
   // Residuals larger than expected mean the covariance is optimistic by about their scale.

@@ -99,6 +99,39 @@ TEST_F(IntegrityMonitorTest, ResidualsLargerThanExpectedInflateTheLevelsOrFailTh
   EXPECT_EQ(bad.verdict, IntegrityVerdict::kResidualsTooLarge);
 }
 
+// Far out a row's farthest beacons fall within a few pixels and the detector reports one light
+// at their centroid: the test compares it with their mean projection, 2 degrees of freedom for
+// the light, instead of failing on residuals of half their separation.
+TEST_F(IntegrityMonitorTest, BeaconsMergedIntoOneLightAreTestedAsThatLight) {
+  const test::TruthPose far = test::approachPose(0.0, 1000.0);
+  const std::vector<Eigen::Vector2d> exact = lightsSeenFrom(far, camera_, runway_, 0.0, &rng_);
+  std::vector<Eigen::Vector2d> merged;
+  std::vector<bool> used(exact.size(), false);
+  for (size_t i = 0; i < exact.size(); ++i) {
+    if (used[i]) continue;
+    Eigen::Vector2d sum = exact[i];
+    int count = 1;
+    for (size_t j = i + 1; j < exact.size(); ++j) {
+      if (!used[j] && (exact[j] - exact[i]).norm() < kMatchRadiusPx) {
+        used[j] = true;
+        sum += exact[j];
+        ++count;
+      }
+    }
+    merged.push_back(sum / count);
+  }
+  ASSERT_LT(merged.size(), exact.size()) << "no beacons merge at 1000 m: the case is not exercised";
+  const int beacons_merged = static_cast<int>(exact.size() - merged.size());
+  std::normal_distribution<double> noise(0.0, 0.3);
+  for (Eigen::Vector2d& light : merged) light += Eigen::Vector2d(noise(rng_), noise(rng_));
+
+  const IntegrityResult r = evaluate(far, merged);
+  EXPECT_TRUE(r.integrity_ok) << toString(r.verdict) << " chi2 " << r.chi_square << " of " << r.chi_square_threshold;
+  EXPECT_EQ(r.matched_beacons, r.visible_beacons);
+  EXPECT_EQ(r.degrees_of_freedom, 2 * (r.matched_beacons - beacons_merged) - 6);
+  EXPECT_LT(r.rms_residual_px, 1.0);
+}
+
 // A wrong estimate (the filter locked a few metres off) no longer explains the lights.
 TEST_F(IntegrityMonitorTest, AWrongEstimateLosesIntegrity) {
   const std::vector<Eigen::Vector2d> lights = lightsSeenFrom(truth_, camera_, runway_, 0.3, &rng_);

@@ -2,8 +2,9 @@
 /*! \file integrity_monitor.hpp
  *  A per-frame consistency check of the measurements against the estimate, in the spirit of
  *  RAIM: project the beacons from the estimated pose, associate each visible one with its nearest
- *  light, and test the normalised reprojection residuals of the matched beacons with a
- *  chi-square test (2 per beacon minus the 6 pose parameters degrees of freedom). Together with
+ *  light, and test the normalised reprojection residuals of the matched lights with a
+ *  chi-square test (2 per light minus the 6 pose parameters degrees of freedom; a light that
+ *  several beacons claim, their merged image far out, is compared with their mean projection). Together with
  *  the fraction of visible beacons matched this gives integrity_ok. The protection levels bound
  *  the horizontal and vertical position error at the configured confidence under the
  *  fault-free hypothesis: the pose covariance, inflated by the observed residual scale when the
@@ -41,7 +42,7 @@ struct IntegrityResult {
   double chi_square = 0.0;
   int degrees_of_freedom = 0;
   double chi_square_threshold = 0.0;
-  double rms_residual_px = 0.0;  // per matched beacon (2-D distance)
+  double rms_residual_px = 0.0;  // per matched light (2-D distance)
   double horizontal_protection_level_m = 0.0;
   double vertical_protection_level_m = 0.0;
 };
@@ -53,7 +54,8 @@ class IntegrityMonitor {
 
   /*! \p tracking_for_s: time since the filter entered TRACKING; \p runway_to_base: the estimate; \p position_covariance: its 3x3 position block (runway
    *  frame); \p ideal_lights: the frame's detections in ideal pixels; a beacon is matched when
-   *  a light lies within \p match_radius_px of its projection. No allocation. */
+   *  a light lies within \p match_radius_px of its projection. No allocation once the buffers
+   *  have grown to the largest light count (not thread-safe: one monitor per estimator). */
   IntegrityResult evaluate(bool tracking, double tracking_for_s, const Eigen::Isometry3d& runway_to_base,
                            const Eigen::Matrix3d& position_covariance, const CameraModel& camera,
                            const Eigen::Isometry3d& base_to_camera, const std::vector<Eigen::Vector2d>& beacons,
@@ -73,6 +75,9 @@ class IntegrityMonitor {
   double false_alarm_quantile_ = 0.0;  // standard normal quantile of 1 - false_alarm_probability
   /*! Exact thresholds for even degrees of freedom 2 * index (up to 64 matched beacons). */
   std::array<double, 62> even_thresholds_{};
+  /*! Per light: how many beacons it is nearest to, and the sum of their projections. */
+  mutable std::vector<int> claimants_;
+  mutable std::vector<Eigen::Vector2d> claimed_sum_;
 };
 
 /*! The standard normal quantile: P(N(0,1) <= z) = p, for p in (0, 1). */
