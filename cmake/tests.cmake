@@ -25,19 +25,42 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # scripts/run_sanitizers.sh builds everything at -O0 (with UBSan three times faster to compile
-# than -O1) and passes BEACON_LANDING_SANITIZER_HOT_FLAGS (-O1) for the libraries where the tests
-# spend their time (estimator, simulator, scorer, the tests' scene renderer), so that the suite
-# still runs in minutes and the rostests keep their rates. The targets of several files whose
+# than -O1) and passes BEACON_LANDING_SANITIZER_HOT_FLAGS (-O1) for the code where the tests
+# spend their time (estimator, simulator, scorer, the tests' scene renderer, and the core tests,
+# which render their frames in test/core/synthetic_scene.hpp: at -O0 its per-pixel noise, with
+# std::generate_canonical's long-double log on every draw, took half of test_core's time), so
+# that the suite still runs in minutes and the rostests keep their rates. The targets of several files whose
 # files also compile as one (no clashing file-local names) are built as one unit there: the
 # ROS and gtest headers are parsed once per target instead of once per file.
 if(CATKIN_ENABLE_TESTING AND BEACON_LANDING_SANITIZER_HOT_FLAGS)
   set_target_properties(beacon_landing_params beacon_landing_eval beacon_landing_ros test_core
     test_eval_scorer test_beacon_landing_sim landing_bag_eval PROPERTIES UNITY_BUILD ON)
-  set(hot_targets beacon_landing_core beacon_landing_sim beacon_landing_eval)
+  set(hot_targets beacon_landing_core beacon_landing_sim beacon_landing_eval test_core
+    test_steady_state_allocations)
   if(TARGET beacon_landing_test_scene)
     list(APPEND hot_targets beacon_landing_test_scene)
   endif()
   foreach(target ${hot_targets})
     target_compile_options(${target} PRIVATE ${BEACON_LANDING_SANITIZER_HOT_FLAGS})
   endforeach()
+endif()
+
+# The libFuzzer harnesses (scripts/run_fuzz.sh) live in the sanitizer build and link its
+# libraries, so that CI compiles the core and the ROS layer once for both. Those two carry
+# libFuzzer's coverage instrumentation (harmless outside a fuzzer: the ASan runtime answers the
+# callbacks); the harnesses are built only on request (target fuzz_harnesses).
+if(CATKIN_ENABLE_TESTING AND BEACON_LANDING_SANITIZER_HOT_FLAGS AND BEACON_LANDING_FUZZ_HARNESSES)
+  target_compile_options(beacon_landing_core PRIVATE -fsanitize=fuzzer-no-link)
+  # At -O0 the adapters' unoptimised Eigen code made a comparison callback of every index check
+  # (fuzz_adapters: 19 executions per second, 36 % of the time in the callbacks); at -O1, ...
+  target_compile_options(beacon_landing_ros PRIVATE -fsanitize=fuzzer-no-link ${BEACON_LANDING_SANITIZER_HOT_FLAGS})
+  set(fuzz_harnesses fuzz_detector fuzz_adapters fuzz_pipeline)
+  foreach(harness ${fuzz_harnesses})
+    add_executable(${harness} EXCLUDE_FROM_ALL test/fuzz/${harness}.cpp)
+    target_compile_options(${harness} PRIVATE ${BEACON_LANDING_WARNINGS} ${BEACON_LANDING_SANITIZER_HOT_FLAGS}
+      -fsanitize=fuzzer-no-link)
+    target_link_libraries(${harness} beacon_landing_ros beacon_landing_test_scene ${OpenCV_LIBS} -fsanitize=fuzzer)
+    add_dependencies(${harness} ${PROJECT_NAME}_generate_messages_cpp)
+  endforeach()
+  add_custom_target(fuzz_harnesses DEPENDS ${fuzz_harnesses})
 endif()

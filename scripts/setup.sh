@@ -2,6 +2,7 @@
 # Installs the Debian packages beacon_landing needs (when missing) and builds it in a throwaway
 # catkin workspace at $BEACON_LANDING_WS (default: .ws inside the repository).
 # Usage: scripts/setup.sh [--with-tests]   then   . "$BEACON_LANDING_WS/devel/setup.bash"
+#        scripts/setup.sh --packages-only  (the packages, no build: .ci/run, before its two builds)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 ws=${BEACON_LANDING_WS:-$repo/.ws}
@@ -28,6 +29,8 @@ if ((${#missing[@]})); then
   $sudo_cmd apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
+
+[ "${1:-}" = "--packages-only" ] && exit 0
 
 mkdir -p "$ws/src"
 ln -sfn "$repo" "$ws/src/beacon_landing"
