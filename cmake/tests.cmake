@@ -43,6 +43,14 @@ if(CATKIN_ENABLE_TESTING AND BEACON_LANDING_SANITIZER_HOT_FLAGS)
   foreach(target ${hot_targets})
     target_compile_options(${target} PRIVATE ${BEACON_LANDING_SANITIZER_HOT_FLAGS})
   endforeach()
+  # The calls an -O1 library makes to Eigen's and the standard library's out-of-line inline
+  # functions would otherwise bind to the -O0 copies of the executable that loads it (ELF
+  # interposition): the simulator's lens tables spent their time in unoptimised Eigen code of
+  # test_beacon_landing_sim. -Bsymbolic-functions binds a library's function calls to its own
+  # copies (data, such as function-local statics, stays shared).
+  foreach(library beacon_landing_core beacon_landing_sim beacon_landing_eval)
+    set_property(TARGET ${library} APPEND_STRING PROPERTY LINK_FLAGS " -Wl,-Bsymbolic-functions")
+  endforeach()
 endif()
 
 # The libFuzzer harnesses (scripts/run_fuzz.sh) live in the sanitizer build and link its
@@ -52,8 +60,9 @@ endif()
 if(CATKIN_ENABLE_TESTING AND BEACON_LANDING_SANITIZER_HOT_FLAGS AND BEACON_LANDING_FUZZ_HARNESSES)
   target_compile_options(beacon_landing_core PRIVATE -fsanitize=fuzzer-no-link)
   # At -O0 the adapters' unoptimised Eigen code made a comparison callback of every index check
-  # (fuzz_adapters: 19 executions per second, 36 % of the time in the callbacks); at -O1, ...
+  # (fuzz_adapters: 19 executions per second, 36 % of the time in the callbacks; 72 at -O1).
   target_compile_options(beacon_landing_ros PRIVATE -fsanitize=fuzzer-no-link ${BEACON_LANDING_SANITIZER_HOT_FLAGS})
+  set_property(TARGET beacon_landing_ros APPEND_STRING PROPERTY LINK_FLAGS " -Wl,-Bsymbolic-functions")
   set(fuzz_harnesses fuzz_detector fuzz_adapters fuzz_pipeline)
   foreach(harness ${fuzz_harnesses})
     add_executable(${harness} EXCLUDE_FROM_ALL test/fuzz/${harness}.cpp)
