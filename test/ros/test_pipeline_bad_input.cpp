@@ -17,6 +17,7 @@ namespace {
 
 using test::kStampOffset;
 using test::PipelineTest;
+using test::testConfig;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -253,6 +254,23 @@ TEST_F(PipelineBadInputTest, InitialPoseWithNaNIsRejected) {
   EXPECT_EQ(count("initialpose: non-finite value"), 1u);
   EXPECT_EQ(pipeline_->estimator().state(), EstimatorState::kTracking) << "a rejected re-seed changes nothing";
   expectTrackingAgainWithin(0.5);
+}
+
+TEST_F(PipelineBadInputTest, ADetectorWindowLargerThanTheImageRefusesTheCameraUntilReconfigured) {
+  // Case 12's window larger than the image: the image size comes with the first camera_info,
+  // after the node started, so the camera is refused (naming the key) instead of the start.
+  makePipeline();
+  EstimatorConfig wide = testConfig();
+  wide.detector.window_px = 500;  // the scene's frames are 640 x 480
+  std::string error;
+  ASSERT_TRUE(pipeline_->estimator().reconfigure(wide, &error)) << error;
+  EXPECT_EQ(feed(0.0, 1.0), 0);
+  EXPECT_EQ(count("camera_info: camera unusable with the estimator's parameters"), 10u) << "one per frame";
+  EXPECT_TRUE(messageMentions("detector/window_px = 500 is larger than the 640x480 image"));
+  EXPECT_FALSE(pipeline_->estimator().hasCamera());
+  ASSERT_TRUE(pipeline_->estimator().reconfigure(testConfig(), &error)) << error;
+  EXPECT_GT(feed(1.0, 7.0), 0);
+  EXPECT_EQ(result_.state, EstimatorState::kTracking);
 }
 
 }  // namespace
