@@ -89,6 +89,7 @@ export PATH=/usr/bin:/bin:$PATH
 rm -rf "$reports" "$ws/build/test_results/beacon_landing" "$ws"/test_run_tests_*.log
 mkdir -p "$reports"
 export ROS_LOG_DIR=$ws/ros_log
+export BEACON_LANDING_SANITIZED=1   # the rostests allow for frames the slowed node skips
 cd "$ws/build" || fail "no $ws/build"
 skipped="test_accuracy_quick|test_centroid_noise|test_exposure_closed_loop"
 # Slowest first, so that the last one running is a short one.

@@ -67,8 +67,7 @@ class LandingEstimator::Impl {
         smoother_(smootherOptions(config.filter)) {
     beacons_.setBeacons(config.runway.beacons);
     particles_.resize(config.filter.particle_count);
-    detections_.reserve(static_cast<size_t>(config.detector.max_detections));
-    ideal_lights_.reserve(static_cast<size_t>(config.detector.max_detections));
+    reserveForLights();
     reset();
   }
 
@@ -160,13 +159,23 @@ class LandingEstimator::Impl {
     config_ = next;
     detector_ = BeaconDetector(config_.detector);
     if (has_camera_) detector_.reserve(camera_.width(), camera_.height());
-    detections_.reserve(static_cast<size_t>(config_.detector.max_detections));
-    ideal_lights_.reserve(static_cast<size_t>(config_.detector.max_detections));
     motion_ = MotionModel(config_.filter);
     altimeter_ = AltimeterLikelihood(config_.filter);
     heading_ = HeadingLikelihood(config_.filter, config_.runway.azimuth_rad, config_.magnetic_declination_rad);
     integrity_ = IntegrityMonitor(config_.integrity);
+    reserveForLights();
     return true;
+  }
+
+  /*! Every per-light buffer sized for detector/max_detections up front: a frame with more lights
+   *  than any before must not allocate in flight. */
+  void reserveForLights() {
+    const size_t max_lights = static_cast<size_t>(config_.detector.max_detections);
+    detections_.reserve(max_lights);
+    ideal_lights_.reserve(max_lights);
+    light_field_.reserve(max_lights);
+    refiner_.reserveLights(max_lights);
+    integrity_.reserveLights(max_lights);
   }
 
   InputVerdict addImu(const ImuSample& s) { return imu_.add(s) ? InputVerdict::kAccepted : InputVerdict::kStale; }

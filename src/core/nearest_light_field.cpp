@@ -28,6 +28,16 @@ inline void rectangleDistances(double px, double py, double x_lo, double y_lo, d
 }
 }  // namespace
 
+void NearestLightField::reserve(size_t max_lights) {
+  // A light is a candidate of at most (2 reach + 1)^2 cells, reach = ceil(cap / cell) + 1, and
+  // cap / cell never exceeds kCellsPerCap; every block holds at least one of them.
+  const size_t side = 2 * (static_cast<size_t>(std::ceil(kCellsPerCap)) + 1) + 1;
+  const size_t max_candidates = max_lights * side * side;
+  lights_.reserve(max_lights);
+  candidates_.reserve(max_candidates);
+  blocks_.reserve(max_candidates);
+}
+
 void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double u0, double v0,
                               double width, double height, double cap) {
   cap_ = cap;

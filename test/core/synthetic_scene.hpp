@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "beacon_landing/core/camera_model.hpp"
+#include "beacon_landing/core/fast_random.hpp"
 #include "beacon_landing/core/estimator_config.hpp"
 #include "beacon_landing/core/geometry.hpp"
 
@@ -89,10 +90,12 @@ inline cv::Mat renderDots(const CameraModel& camera, const Eigen::Isometry3d& ba
       }
     }
   }
-  std::normal_distribution<double> noise(0.0, noise_dn);
+  // Per pixel: the filter's table-driven deviates, not std::normal_distribution, which took a
+  // third of the estimator tests' time under the sanitizers.
+  FastRandom noise((*rng)());
   for (int y = 0; y < image.rows; ++y) {
     for (int x = 0; x < image.cols; ++x) {
-      const double v = 20.0 + acc[static_cast<size_t>(y) * image.cols + x] + noise(*rng);
+      const double v = 20.0 + acc[static_cast<size_t>(y) * image.cols + x] + noise_dn * noise.gaussian();
       image.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(std::clamp(v, 0.0, 255.0));
     }
   }

@@ -4,6 +4,9 @@
  */
 #include <ros/ros.h>
 
+#include <cstdlib>
+#include <cstring>
+
 namespace beacon_landing {
 namespace test {
 
@@ -16,6 +19,14 @@ bool waitFor(Predicate done, double timeout_s) {
     ros::WallDuration(0.01).sleep();
   }
   return done();
+}
+
+/*! True when scripts/run_sanitizers.sh runs the test: the node is then 10 to 30 times slower
+ *  and, as designed, skips the frames it cannot keep up with (the newest frame wins), so checks
+ *  that every frame is processed do not apply there. */
+inline bool runUnderSanitizers() {
+  const char* flag = std::getenv("BEACON_LANDING_SANITIZED");
+  return flag != nullptr && std::strcmp(flag, "1") == 0;
 }
 
 }  // namespace test

@@ -54,12 +54,18 @@ class IntegrityMonitor {
 
   /*! \p tracking_for_s: time since the filter entered TRACKING; \p runway_to_base: the estimate; \p position_covariance: its 3x3 position block (runway
    *  frame); \p ideal_lights: the frame's detections in ideal pixels; a beacon is matched when
-   *  a light lies within \p match_radius_px of its projection. No allocation once the buffers
-   *  have grown to the largest light count (not thread-safe: one monitor per estimator). */
+   *  a light lies within \p match_radius_px of its projection. No allocation up to the reserved
+   *  light count (not thread-safe: one monitor per estimator). */
   IntegrityResult evaluate(bool tracking, double tracking_for_s, const Eigen::Isometry3d& runway_to_base,
                            const Eigen::Matrix3d& position_covariance, const CameraModel& camera,
                            const Eigen::Isometry3d& base_to_camera, const std::vector<Eigen::Vector2d>& beacons,
                            const std::vector<Eigen::Vector2d>& ideal_lights, double match_radius_px) const;
+
+  /*! Sizes the per-light scratch for up to \p max_lights lights: evaluate() then never allocates. */
+  void reserveLights(size_t max_lights) const {
+    claimants_.reserve(max_lights);
+    claimed_sum_.reserve(max_lights);
+  }
 
   /*! The chi-square threshold for \p dof degrees of freedom at the false-alarm probability:
    *  exact for even dof up to 122, Wilson-Hilferty's approximation otherwise. */

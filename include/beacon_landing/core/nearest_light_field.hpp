@@ -25,8 +25,12 @@ namespace beacon_landing {
 
 class NearestLightField {
  public:
+  /*! Sizes the buffers for up to \p max_lights lights, so that build() allocates only when the
+   *  rectangle changes or more lights come. */
+  void reserve(size_t max_lights);
+
   /*! Rebuilds the field over the rectangle [u0, u0 + width) x [v0, v0 + height). Allocates only
-   *  when the rectangle or the number of lights grows past what was seen before. */
+   *  when the rectangle or the number of lights grows past what was reserved or seen before. */
   void build(const std::vector<Eigen::Vector2d>& lights, double u0, double v0, double width,
              double height, double cap);
 

@@ -41,6 +41,11 @@ class PoseRefiner {
 
   void setGeometry(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera,
                    const std::vector<Eigen::Vector2d>& beacons);
+  /*! Sizes the per-light scratch for up to \p max_lights lights: refine() then never allocates. */
+  void reserveLights(size_t max_lights) const {
+    best_distance_.reserve(max_lights);
+    owner_.reserve(max_lights);
+  }
 
   /*! Refines \p prior (mean and covariance of the same six parameters) against the lights of
    *  \p field (ideal pixels, \p lights in the field's order). An altimeter range is optional. */
