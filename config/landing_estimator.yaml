@@ -119,7 +119,12 @@ filter:
                             # 0.2 converged seconds sooner from 1000 m but let roll, which the
                             # lights tell least far out, wander 1.3 deg; 0.15 also put 8-13 % of
                             # the 500 m band's heights beyond 3 sigma.
-  refine_prior_inflation: 4.0    # default 4. Scale of the particle covariance used as its prior.
+  refine_prior_inflation: 16.0   # default 16. Scale of the particle covariance used as its prior
+                            # (16: its sigmas doubled twice). Right after acquisition the cloud
+                            # lags along the runway while its spread has already shrunk; at 4 it
+                            # held the fix 4-9 m behind at 300 m with a 1-2 m sigma for 3 s (seed 3
+                            # of the fault scenarios). 16: 45 of 60 fault seeds pass (41 at 4),
+                            # crosswind's worst convergence 11.6 s (16.7), roll unchanged.
   smooth_position: true     # default true. Publish a Kalman filter over the refined positions,
                             # moved frame to frame by the cloud's velocity: far out it averages the
                             # single-frame noise of the along-runway position.
