@@ -323,15 +323,30 @@ BENCHMARK(BM_WholeFrame)
 
 // ---- (4) the straightforward implementation of the paper --------------------------------
 
-void BM_Straightforward(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const Recording& rec = recording(640);
+/*! The straightforward implementation on a recording's camera, runway and parameters. */
+Straightforward makeYardstick(const Recording& rec) {
   const CameraModel& cam = rec.camera;
   Eigen::Matrix3d k;
   k << cam.fx(), 0.0, cam.cx(), 0.0, cam.fy(), cam.cy(), 0.0, 0.0, 1.0;
-  Straightforward yardstick(k, rec.base_to_camera, rec.config.runway.beacons, rec.config.detector.window_px,
-                            rec.config.detector.k_sigma, rec.config.filter.robust_p_px,
-                            rec.config.filter.max_distance_px);
+  return Straightforward(k, rec.base_to_camera, rec.config.runway.beacons, rec.config.detector.window_px,
+                         rec.config.detector.k_sigma, rec.config.filter.robust_p_px, rec.config.filter.max_distance_px);
+}
+
+/*! The yardstick's particles for \p frame: around the truth with a tracking spread. */
+YawPitchRoll scatterAroundTruth(const Recording& rec, int frame, FastRandom* rng,
+                                std::vector<StraightforwardParticle>* particles) {
+  const Eigen::Vector3d& p = rec.truth_position[static_cast<size_t>(frame)];
+  const YawPitchRoll a = yawPitchRollFromRotation(rec.truth_orientation[static_cast<size_t>(frame)].toRotationMatrix());
+  for (auto& q : *particles)
+    q = {p.x() + 2.0 * rng->gaussian(), p.y() + 0.5 * rng->gaussian(), p.z() + 0.5 * rng->gaussian(),
+         a.yaw + degToRad(0.3) * rng->gaussian()};
+  return a;
+}
+
+void BM_Straightforward(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Recording& rec = recording(640);
+  Straightforward yardstick = makeYardstick(rec);
   const int first = kWarmUpFrames, count = static_cast<int>(rec.frames.size()) - first;
   std::vector<StraightforwardParticle> particles(static_cast<size_t>(n));
   std::vector<double> log_weights;
@@ -342,12 +357,8 @@ void BM_Straightforward(benchmark::State& state) {
   for (auto _ : state) {
     const int frame = first + k_frame;
     k_frame = (k_frame + 1) % count;
-    // The same frames as (3), particles around the truth with a tracking spread (untimed).
-    const Eigen::Vector3d& p = rec.truth_position[static_cast<size_t>(frame)];
-    const YawPitchRoll a = yawPitchRollFromRotation(rec.truth_orientation[static_cast<size_t>(frame)].toRotationMatrix());
-    for (auto& q : particles)
-      q = {p.x() + 2.0 * rng.gaussian(), p.y() + 0.5 * rng.gaussian(), p.z() + 0.5 * rng.gaussian(),
-           a.yaw + degToRad(0.3) * rng.gaussian()};
+    // The same frames as (3) (untimed: the particles).
+    const YawPitchRoll a = scatterAroundTruth(rec, frame, &rng, &particles);
     timer.start();
     lights += static_cast<std::uint64_t>(yardstick.process(rec.frames[static_cast<size_t>(frame)], a.roll, a.pitch, particles, &log_weights));
     timer.stop(state);
@@ -362,17 +373,25 @@ BENCHMARK(BM_Straightforward)->Arg(2000)->Unit(benchmark::kMicrosecond)->UseManu
 
 // ---- (5) the peer: AprilTag 3 --------------------------------------------------------------
 
+/*! A simulator frame with tag 7 (150 px) drawn into it; false when the peer does not find
+ *  exactly that tag, which would make its timing meaningless. */
+bool tagFrame(AprilTagPeer* peer, cv::Mat* frame, std::string* error) {
+  *frame = recording(640).frames[kWarmUpFrames].clone();
+  const int size = 150;
+  peer->renderTag(7, size, (frame->cols - size) / 2 + 60, (frame->rows - size) / 2 - 40, frame);
+  int id = -1;
+  const int found = peer->detect(*frame, &id);
+  if (found == 1 && id == 7) return true;
+  *error = "AprilTag found " + std::to_string(found) + " tags (id " + std::to_string(id) + "), expected exactly tag 7";
+  return false;
+}
+
 void BM_AprilTag(benchmark::State& state) {
   AprilTagPeer peer;
-  cv::Mat frame = recording(640).frames[kWarmUpFrames].clone();
-  const int size = 150;
-  peer.renderTag(7, size, (frame.cols - size) / 2 + 60, (frame.rows - size) / 2 - 40, &frame);
-  int id = -1;
-  const int found = peer.detect(frame, &id);
-  if (found != 1 || id != 7) {
-    state.SkipWithError(("AprilTag found " + std::to_string(found) + " tags (id " + std::to_string(id) +
-                         "), expected exactly tag 7")
-                            .c_str());
+  cv::Mat frame;
+  std::string error;
+  if (!tagFrame(&peer, &frame, &error)) {
+    state.SkipWithError(error.c_str());
     return;
   }
   int detected = 0;
@@ -387,6 +406,56 @@ void BM_AprilTag(benchmark::State& state) {
   state.SetLabel("640x512, tag36h11 id 7 at 150 px, default settings, 1 thread");
 }
 BENCHMARK(BM_AprilTag)->Unit(benchmark::kMicrosecond)->UseManualTime();
+
+// ---- (3)/(4) and (3)/(5) interleaved --------------------------------------------------------
+
+/*! Each iteration times one whole frame (3), the straightforward way on the same frame (4) and
+ *  one AprilTag detection (5), back to back, and keeps the two ratios of that iteration. The
+ *  medians of the per-iteration ratios hold even when the machine's speed changes during the
+ *  run, which the ratio of separately measured medians does not. */
+void BM_InterleavedRatios(benchmark::State& state) {
+  Replay& r = replay(640, 2000);
+  const Recording& rec = recording(640);
+  Straightforward yardstick = makeYardstick(rec);
+  AprilTagPeer peer;
+  cv::Mat tag_frame;
+  std::string error;
+  if (!tagFrame(&peer, &tag_frame, &error)) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  std::vector<StraightforwardParticle> particles(2000);
+  std::vector<double> log_weights;
+  FastRandom rng(3);
+  FrameResult result;
+  std::vector<double> to_straightforward, to_apriltag;
+  for (auto _ : state) {
+    const int frame = nextSteadyFrame(&r);
+    const YawPitchRoll a = scatterAroundTruth(rec, frame, &rng, &particles);
+    const GreyImageView view = r.recording().view(frame);
+    const auto t0 = Clock::now();
+    r.estimator().processImage(view, &result);
+    const auto t1 = Clock::now();
+    yardstick.process(rec.frames[static_cast<size_t>(frame)], a.roll, a.pitch, particles, &log_weights);
+    const auto t2 = Clock::now();
+    peer.detect(tag_frame);
+    const auto t3 = Clock::now();
+    benchmark::DoNotOptimize(log_weights.data());
+    const double ours = seconds(t0, t1);
+    to_straightforward.push_back(seconds(t1, t2) / ours);
+    to_apriltag.push_back(seconds(t2, t3) / ours);
+    state.SetIterationTime(seconds(t0, t3));
+  }
+  auto median = [](std::vector<double>* v) {
+    if (v->empty()) return 0.0;
+    std::nth_element(v->begin(), v->begin() + static_cast<long>(v->size() / 2), v->end());
+    return (*v)[v->size() / 2];
+  };
+  state.counters["x_straightforward"] = median(&to_straightforward);
+  state.counters["x_apriltag"] = median(&to_apriltag);
+  state.SetLabel("per iteration: (4)/(3) and (5)/(3), medians");
+}
+BENCHMARK(BM_InterleavedRatios)->Unit(benchmark::kMicrosecond)->UseManualTime();
 
 // ---- summary ---------------------------------------------------------------------------------
 
@@ -465,6 +534,10 @@ class SummaryReporter : public benchmark::ConsoleReporter {
       clo = std::min(clo, cpu(key));
       chi = std::max(chi, cpu(key));
     }
+    auto in = entries_.find("BM_InterleavedRatios/manual_time");
+    if (in != entries_.end() && in->second.counters.count("x_straightforward"))
+      std::printf("interleaved, per iteration: whole frame %.1fx faster than the straightforward way, %.1fx than AprilTag (medians)\n",
+                  in->second.counters.at("x_straightforward"), in->second.counters.at("x_apriltag"));
     if (hi > 0) std::printf("detector under 10..10000 speckles: max/min = %.2fx wall, %.2fx cpu (issue: < 2x)\n", hi / lo, chi / clo);
     auto tr = entries_.find("BM_WholeFrame/640/2000/manual_time");
     if (tr != entries_.end() && tr->second.counters.count("tracking"))
