@@ -373,27 +373,25 @@ BENCHMARK(BM_Straightforward)->Arg(2000)->Unit(benchmark::kMicrosecond)->UseManu
 
 // ---- (5) the peer: AprilTag 3 --------------------------------------------------------------
 
-/*! A simulator frame with tag 7 (150 px) drawn into it; false when the peer does not find
- *  exactly that tag, which would make its timing meaningless. */
-bool tagFrame(AprilTagPeer* peer, cv::Mat* frame, std::string* error) {
+/*! A simulator frame with tag 7 (150 px) drawn into it; false, and \p state skipped with the
+ *  reason, when the peer does not find exactly that tag (its timing would mean nothing). */
+bool tagFrame(AprilTagPeer* peer, cv::Mat* frame, benchmark::State* state) {
   *frame = recording(640).frames[kWarmUpFrames].clone();
   const int size = 150;
   peer->renderTag(7, size, (frame->cols - size) / 2 + 60, (frame->rows - size) / 2 - 40, frame);
   int id = -1;
   const int found = peer->detect(*frame, &id);
   if (found == 1 && id == 7) return true;
-  *error = "AprilTag found " + std::to_string(found) + " tags (id " + std::to_string(id) + "), expected exactly tag 7";
+  state->SkipWithError(("AprilTag found " + std::to_string(found) + " tags (id " + std::to_string(id) +
+                        "), expected exactly tag 7")
+                           .c_str());
   return false;
 }
 
 void BM_AprilTag(benchmark::State& state) {
   AprilTagPeer peer;
   cv::Mat frame;
-  std::string error;
-  if (!tagFrame(&peer, &frame, &error)) {
-    state.SkipWithError(error.c_str());
-    return;
-  }
+  if (!tagFrame(&peer, &frame, &state)) return;
   int detected = 0;
   SectionTimer timer;
   for (auto _ : state) {
@@ -419,11 +417,7 @@ void BM_InterleavedRatios(benchmark::State& state) {
   Straightforward yardstick = makeYardstick(rec);
   AprilTagPeer peer;
   cv::Mat tag_frame;
-  std::string error;
-  if (!tagFrame(&peer, &tag_frame, &error)) {
-    state.SkipWithError(error.c_str());
-    return;
-  }
+  if (!tagFrame(&peer, &tag_frame, &state)) return;
   std::vector<StraightforwardParticle> particles(2000);
   std::vector<double> log_weights;
   FastRandom rng(3);
