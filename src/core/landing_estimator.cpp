@@ -481,18 +481,14 @@ class LandingEstimator::Impl {
   }
 
   /*! The residual test belongs to the fix: only at the least-squares pose of these lights do the
-   *  residuals have 2 n - 6 degrees of freedom. The smoothed position published beside the fix's
-   *  attitude sits metres away far out and would alarm on fault-free frames. */
+   *  residuals have 2 n - 6 degrees of freedom. The published attitude is the fix's, but the
+   *  published position may be the smoothed one, metres away far out, which would alarm on
+   *  fault-free frames. */
   void checkIntegrity(FrameResult* r) const {
     Eigen::Isometry3d runway_to_base = Eigen::Isometry3d::Identity();
-    if (refinement_.converged) {
-      const PoseVector& p = refinement_.pose;
-      runway_to_base.linear() = rotationFromYawPitchRoll(p(3), p(4), p(5));
-      runway_to_base.translation() = p.head<3>();
-    } else {
-      runway_to_base.linear() = r->pose.orientation.normalized().toRotationMatrix();
-      runway_to_base.translation() = r->pose.position;
-    }
+    runway_to_base.linear() = r->pose.orientation.normalized().toRotationMatrix();
+    runway_to_base.translation() =
+        refinement_.converged ? Eigen::Vector3d(refinement_.pose.head<3>()) : r->pose.position;
     const bool tracking = state_ == EstimatorState::kTracking;
     r->integrity = integrity_.evaluate(tracking, tracking ? r->stamp - tracking_since_ : 0.0, runway_to_base,
                                        r->pose.covariance.topLeftCorner<3, 3>(), camera_, base_to_camera_,

@@ -166,12 +166,9 @@ CloudMoments ParticleSet::moments(double mode_radius_m) const {
     addOuter(w[i], dv, vel_cov);
     addOuter(w[i], da, offset_cov);
   }
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m.pose_covariance(r, c) = pose_cov[r][c];
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m.velocity_covariance(r, c) = vel_cov[r][c];
-  for (int r = 0; r < 2; ++r)
-    for (int c = 0; c < 2; ++c) m.attitude_offset_covariance(r, c) = offset_cov[r][c];
+  m.pose_covariance = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(&pose_cov[0][0]);
+  m.velocity_covariance = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(&vel_cov[0][0]);
+  m.attitude_offset_covariance = Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(&offset_cov[0][0]);
   return m;
 }
 

@@ -5,10 +5,10 @@
  *  light, and test the normalised reprojection residuals of the matched lights with a
  *  chi-square test (2 per light minus the 6 pose parameters degrees of freedom; a light that
  *  several beacons claim, their merged image far out, is compared with their mean
- *  projection). Together with the fraction of visible beacons matched this gives integrity_ok. The protection levels bound
- *  the horizontal and vertical position error at the configured confidence under the
- *  fault-free hypothesis: the pose covariance, inflated by the observed residual scale when the
- *  residuals are larger than expected. ROS-free.
+ *  projection). Together with the fraction of visible beacons matched this gives integrity_ok.
+ *  The protection levels bound the horizontal and vertical position error at the configured
+ *  confidence under the fault-free hypothesis: the pose covariance, inflated by the observed
+ *  residual scale when the residuals are larger than expected. ROS-free.
  */
 
 #include <Eigen/Geometry>
