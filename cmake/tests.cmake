@@ -11,6 +11,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_exposure_controller.cpp
     test/core/test_approach_guidance.cpp
     test/core/test_integrity_monitor.cpp
+    test/core/test_alias_monitor.cpp
     test/core/test_position_smoother.cpp
     test/core/test_prior_track.cpp)
   target_compile_options(test_core PRIVATE ${BEACON_LANDING_WARNINGS})

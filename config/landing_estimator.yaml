@@ -146,6 +146,33 @@ integrity:
   min_tracking_s: 5.0       # default 5 s. No integrity until TRACKING has held this long: a lock
                             # on the rows shifted by one beacon spacing fits frame by frame.
 
+# --- Layout aliases (README "Layout aliases") ---------------------------------------------------
+# Evenly spaced rows look the same from one spacing further on: only the rows' ends tell the two
+# poses apart, and with the end beacons dead nothing does. The ground points where the estimate
+# and each shift that maps most beacons onto beacons put beacons are looked at on every tracked
+# frame and found lit or dark; the aliases that these points do not rule out widen the published
+# covariance by their posterior weight and withhold integrity (ALIAS_NOT_RULED_OUT). The
+# estimate itself stays where the filter has it.
+alias:
+  enabled: true             # default true. false: no aliases watched (a layout without them
+                            # has none to watch anyway).
+  overlap_tolerance_m: 1.0  # default 1 m. Beacons this close coincide under a shift (survey error).
+  min_overlap_fraction: 0.5 # default 0.5. A shift is an alias when it maps at least this fraction
+                            # of the beacons (and at least 3) onto beacons.
+  max_aliases: 6            # default 6 (0 to 100). The most overlapping shifts are watched
+                            # (16 beacons in two rows: +-1, +-2, +-3 spacings).
+  resolution_px: 4.5        # default 4.5 px. A ground point closer than this in the image to a
+                            # nearer one is not looked at: far down the rows their lights merge.
+  min_looks: 5              # default 5 frames. A point counts once it has been looked at this
+                            # often; lit when a light was within filter/match_radius_px in at
+                            # least half of its looks (a glint lives a frame or two).
+  dead_beacon_probability: 0.01   # default 0.01 (up to 0.5). Prior that a beacon is dark. Raise it
+                            # where beacons are known to fail: a dark point then weighs less
+                            # against a pose that puts a beacon there.
+  false_light_probability: 0.01   # default 0.01 (up to 0.5). Prior of a steady light (a hot spot)
+                            # at a point where no beacon is. With both at 0.01 the one-spacing
+                            # aliases of a fully lit layout keep 2e-4 (two points each).
+
 # --- Inputs and time ---------------------------------------------------------------------------
 camera_tf_wait_s: 2.0       # default 2 s (message time). How long to wait for tf base_frame ->
                             # camera frame before using camera_fallback. Also the grace after

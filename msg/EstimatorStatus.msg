@@ -29,6 +29,7 @@ uint8 INTEGRITY_TOO_FEW_MATCHED=2
 uint8 INTEGRITY_LOW_MATCHED_FRACTION=3
 uint8 INTEGRITY_RESIDUALS_TOO_LARGE=4
 uint8 INTEGRITY_SETTLING=5           # tracking for less than integrity/min_tracking_s
+uint8 INTEGRITY_ALIAS_NOT_RULED_OUT=6 # the rows shifted by a spacing fit the lights as well
 uint8 integrity_verdict
 string integrity_verdict_name
 float32 matched_fraction              # matched / visible beacons under the estimate
@@ -38,3 +39,5 @@ float32 residual_chi_square_threshold # at integrity/false_alarm_probability
 float32 rms_residual_px
 float32 horizontal_protection_level_m # at integrity/confidence
 float32 vertical_protection_level_m
+float32 alias_probability             # posterior mass of the layout's aliases (README "Layout
+                                      # aliases"); their spread is in the pose covariance

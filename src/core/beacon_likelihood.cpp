@@ -142,14 +142,17 @@ void BeaconLikelihood::accumulate(const NearestLightField& field, const Likeliho
 }
 
 void BeaconLikelihood::project(const Eigen::Vector3d& position, double yaw, const Eigen::Vector2d& attitude_offset,
-                               std::vector<Eigen::Vector2d>* ideal, std::vector<bool>* visible) const {
+                               std::vector<Eigen::Vector2d>* ideal, std::vector<bool>* visible,
+                               std::vector<double>* depth) const {
   const Eigen::Matrix3d h =
       homography(position.x(), position.y(), position.z(), yaw, attitude_offset.x(), attitude_offset.y());
   ideal->resize(beacons_.size());
   visible->resize(beacons_.size());
+  if (depth != nullptr) depth->resize(beacons_.size());
   for (size_t b = 0; b < beacons_.size(); ++b) {
     const Eigen::Vector3d p = h * Eigen::Vector3d(beacons_[b].x(), beacons_[b].y(), 1.0);
     const bool in_front = p.z() >= kMinDepthM;
+    if (depth != nullptr) (*depth)[b] = p.z();
     (*ideal)[b] = in_front ? Eigen::Vector2d(p.head<2>() / p.z()) : Eigen::Vector2d(-1e9, -1e9);
     (*visible)[b] = in_front && camera_->idealIsInImage((*ideal)[b].x(), (*ideal)[b].y());
   }

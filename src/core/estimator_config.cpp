@@ -115,6 +115,14 @@ bool EstimatorConfig::validate(std::string* error) const {
   c.inRange("integrity/covariance_inflation", integrity.covariance_inflation, 1.0, 1000.0);
   c.inRange("integrity/min_tracking_s", integrity.min_tracking_s, 0.0, 1000.0);
 
+  c.inRange("alias/overlap_tolerance_m", alias.overlap_tolerance_m, 1e-3, 1000.0);
+  c.inRange("alias/min_overlap_fraction", alias.min_overlap_fraction, 0.0, 1.0);
+  c.inRange("alias/max_aliases", alias.max_aliases, 0, 100);
+  c.inRange("alias/resolution_px", alias.resolution_px, 0.0, 1000.0);
+  c.inRange("alias/min_looks", alias.min_looks, 1, 100000);
+  c.inRange("alias/dead_beacon_probability", alias.dead_beacon_probability, 1e-9, 0.5);
+  c.inRange("alias/false_light_probability", alias.false_light_probability, 1e-9, 0.5);
+
   c.finite("initial_pose/x", prior.x);
   c.finite("initial_pose/y", prior.y);
   c.finite("initial_pose/z", prior.z);

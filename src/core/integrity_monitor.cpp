@@ -43,6 +43,7 @@ const char* toString(IntegrityVerdict verdict) {
     case IntegrityVerdict::kLowMatchedFraction: return "LOW_MATCHED_FRACTION";
     case IntegrityVerdict::kResidualsTooLarge: return "RESIDUALS_TOO_LARGE";
     case IntegrityVerdict::kSettling: return "SETTLING";
+    case IntegrityVerdict::kAliasNotRuledOut: return "ALIAS_NOT_RULED_OUT";
   }
   return "UNKNOWN";
 }

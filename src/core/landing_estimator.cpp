@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "beacon_landing/core/alias_monitor.hpp"
 #include "beacon_landing/core/beacon_likelihood.hpp"
 #include "beacon_landing/core/geometry.hpp"
 #include "beacon_landing/core/imu_buffer.hpp"
@@ -66,6 +67,7 @@ class LandingEstimator::Impl {
         integrity_(config.integrity),
         smoother_(smootherOptions(config.filter)) {
     beacons_.setBeacons(config.runway.beacons);
+    alias_monitor_.configure(config.alias, config.runway.beacons);
     particles_.resize(config.filter.particle_count);
     reserveForLights();
     reset();
@@ -84,6 +86,8 @@ class LandingEstimator::Impl {
     has_previous_yaw_ = false;
     refinement_ = RefinementResult();
     smoother_.reset();
+    alias_monitor_.reset();
+    alias_ = AliasAssessment();
     const PriorConfig& p = config_.prior;
     startFromPrior(Eigen::Vector3d(p.x, p.y, p.z), p.yaw_rad,
                    Eigen::Vector4d(p.sigma_xy, p.sigma_xy, p.sigma_z, p.sigma_yaw_rad));
@@ -257,6 +261,7 @@ class LandingEstimator::Impl {
                                              config_.filter.match_radius_px);
     updateLifecycle(image.stamp, match, imu_timed_out);
     refine(image.stamp, imu_ypr, attitude.roll_pitch_variance, match);
+    assessAliases(imu_ypr);
     smooth(image.stamp);
 
     if (ess < config_.filter.resample_ess_ratio * particles_.size()) {
@@ -353,6 +358,28 @@ class LandingEstimator::Impl {
     options.min_associated = f.min_matched_beacons;
     refinement_ = refiner_.refine(prior, covariance, light_field_, ideal_lights_, fresh_range ? &range_ : nullptr,
                                   f.altimeter_sigma_m, options);
+  }
+
+  /*! The estimate against the layout's aliases, on tracked frames (alias_monitor.hpp). */
+  void assessAliases(const YawPitchRoll& attitude) {
+    alias_ = AliasAssessment();
+    if (state_ != EstimatorState::kTracking) {
+      alias_monitor_.reset();
+      return;
+    }
+    Eigen::Vector3d position = moments_.position;
+    double yaw = moments_.yaw;
+    Eigen::Vector2d attitude_offset = moments_.attitude_offset;
+    if (refinement_.converged) {
+      const PoseVector& p = refinement_.pose;  // x y z yaw pitch roll
+      position = p.head<3>();
+      yaw = p(3);
+      attitude_offset = Eigen::Vector2d(clampAttitudeOffset(wrapAngle(p(5) - attitude.roll)),
+                                        clampAttitudeOffset(wrapAngle(p(4) - attitude.pitch)));
+    }
+    alias_ = alias_monitor_.update(position, yaw, attitude.roll, attitude.pitch, attitude_offset, camera_,
+                                   base_to_camera_, light_field_, config_.filter.match_radius_px,
+                                   1.0 - config_.integrity.confidence);
   }
 
   static PositionSmootherOptions smootherOptions(const FilterConfig& f) {
@@ -470,6 +497,9 @@ class LandingEstimator::Impl {
       cov(4, 4) = moments_.attitude_offset_covariance(1, 1) + roll_pitch_variance;
       cov(3, 4) = cov(4, 3) = moments_.attitude_offset_covariance(0, 1);
     }
+    // An alias not ruled out at the integrity risk is part of the uncertainty.
+    cov.topLeftCorner<2, 2>() += alias_.spread;
+    r->alias_probability = alias_.probability;
     r->velocity_runway = moments_.velocity;
     r->velocity_covariance = moments_.velocity_covariance;
     r->effective_sample_size = ess;
@@ -493,6 +523,10 @@ class LandingEstimator::Impl {
     r->integrity = integrity_.evaluate(tracking, tracking ? r->stamp - tracking_since_ : 0.0, runway_to_base,
                                        r->pose.covariance.topLeftCorner<3, 3>(), camera_, base_to_camera_,
                                        config_.runway.beacons, ideal_lights_, config_.filter.match_radius_px);
+    if (r->integrity.integrity_ok && alias_.not_ruled_out) {
+      r->integrity.integrity_ok = false;
+      r->integrity.verdict = IntegrityVerdict::kAliasNotRuledOut;
+    }
   }
 
   void particlePoses(std::vector<Eigen::Vector3d>* positions, std::vector<double>* yaws) const {
@@ -532,6 +566,8 @@ class LandingEstimator::Impl {
   std::vector<PoseHypothesis> hypothesis_list_;
   PoseRefiner refiner_;
   RefinementResult refinement_;
+  AliasMonitor alias_monitor_;
+  AliasAssessment alias_;
   PositionSmoother smoother_;
   PriorTrack prior_track_;
   RangeSample range_;

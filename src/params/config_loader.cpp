@@ -166,6 +166,17 @@ void loadIntegrity(KeyLoader& keys, IntegrityConfig* c) {
   keys.number("integrity/min_tracking_s", &c->min_tracking_s);
 }
 
+void loadAlias(KeyLoader& keys, AliasConfig* c) {
+  keys.flag("alias/enabled", &c->enabled);
+  keys.number("alias/overlap_tolerance_m", &c->overlap_tolerance_m);
+  keys.number("alias/min_overlap_fraction", &c->min_overlap_fraction);
+  keys.integer("alias/max_aliases", &c->max_aliases);
+  keys.number("alias/resolution_px", &c->resolution_px);
+  keys.integer("alias/min_looks", &c->min_looks);
+  keys.number("alias/dead_beacon_probability", &c->dead_beacon_probability);
+  keys.number("alias/false_light_probability", &c->false_light_probability);
+}
+
 void loadRateRange(KeyLoader& keys, const std::string& input, RateRange* range) {
   const std::string min_key = "diagnostics/" + input + "_min_hz", max_key = "diagnostics/" + input + "_max_hz";
   keys.number(min_key, &range->min_hz);
@@ -211,6 +222,7 @@ bool loadEstimatorConfig(const ParameterReader& reader, EstimatorConfig* config,
   loadDetector(keys, &loaded.detector);
   loadFilter(keys, &loaded.filter);
   loadIntegrity(keys, &loaded.integrity);
+  loadAlias(keys, &loaded.alias);
   int seed = static_cast<int>(loaded.random_seed);
   keys.integer("random_seed", &seed);
   keys.atLeast("random_seed", seed, 0);

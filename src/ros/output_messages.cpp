@@ -96,6 +96,7 @@ EstimatorStatus toStatusMessage(const FrameResult& result, const std_msgs::Heade
   msg.rms_residual_px = static_cast<float>(integrity.rms_residual_px);
   msg.horizontal_protection_level_m = static_cast<float>(integrity.horizontal_protection_level_m);
   msg.vertical_protection_level_m = static_cast<float>(integrity.vertical_protection_level_m);
+  msg.alias_probability = static_cast<float>(result.alias_probability);
   return msg;
 }
 

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 
@@ -28,16 +29,18 @@ EstimatorConfig makeConfig(const test::TruthPose& start, const Eigen::Vector4d& 
 /*! Feeds the estimator a synthetic approach and records the position error per frame. */
 struct ApproachRun {
   std::vector<double> stamps, position_errors, yaw_errors, sigmas, pitch_errors;
+  std::vector<double> along_errors, along_sigmas, alias_probabilities;
   std::vector<EstimatorState> states;
+  std::vector<IntegrityVerdict> integrity_verdicts;
 };
 
 ApproachRun flyApproach(LandingEstimator* estimator, const CameraModel& camera, double duration,
                         double yaw_bias = degToRad(4.0), double blackout_from = -1.0, double blackout_to = -1.0,
-                        double pitch_bias = 0.0) {
+                        double pitch_bias = 0.0, const RunwayModel* lit_beacons = nullptr) {
   const Eigen::Isometry3d base_to_camera = test::makeBaseToCamera();
   std::string error;
   EXPECT_TRUE(estimator->setCamera(camera, base_to_camera, &error)) << error;
-  const RunwayModel runway = estimator->config().runway;
+  const RunwayModel runway = lit_beacons != nullptr ? *lit_beacons : estimator->config().runway;
   const Eigen::Matrix3d enu_from_runway = enuToRunwayRotation(runway.azimuth_rad).transpose();
   std::mt19937 rng(11);
   ApproachRun run;
@@ -73,15 +76,19 @@ ApproachRun flyApproach(LandingEstimator* estimator, const CameraModel& camera, 
     run.yaw_errors.push_back(std::abs(wrapAngle(yaw - truth.yaw)));
     run.sigmas.push_back(std::sqrt(result.pose.covariance.topLeftCorner<3, 3>().trace()));
     run.states.push_back(result.state);
+    run.along_errors.push_back(result.pose.position.x() - truth.position.x());
+    run.along_sigmas.push_back(std::sqrt(result.pose.covariance(0, 0)));
+    run.alias_probabilities.push_back(result.alias_probability);
+    run.integrity_verdicts.push_back(result.integrity.verdict);
     run.pitch_errors.push_back(
         std::abs(yawPitchRollFromRotation(result.pose.orientation.toRotationMatrix()).pitch - truth.pitch));
     if (std::getenv("BEACON_LANDING_TEST_VERBOSE")) {
-      std::printf("t=%.2f err=%.2f along=%.2f yaw=%.3f pitch=%.3f sigma=%.2f state=%s ess=%.0f vis=%d match=%d\n", t,
+      std::printf("t=%.2f err=%.2f along=%.2f yaw=%.3f pitch=%.3f sigma=%.2f state=%s ess=%.0f vis=%d match=%d alias=%.3g\n", t,
                   run.position_errors.back(), result.pose.position.x() - truth.position.x(),
                   radToDeg(run.yaw_errors.back()),
                   radToDeg(run.pitch_errors.back()), run.sigmas.back(),
                   toString(result.state), result.effective_sample_size, result.visible_beacons,
-                  result.matched_beacons);
+                  result.matched_beacons, result.alias_probability);
     }
   }
   return run;
@@ -104,8 +111,44 @@ TEST(LandingEstimator, ConvergesFromTheInsPriorAndTracksToTouchdown) {
   }
   EXPECT_LT(run.position_errors.front(), 200.0);
   EXPECT_LT(worst_after_5s, 5.0);
+  // All beacons lit: the rows' ends rule the layout's aliases out (at the integrity risk) within
+  // a second of the lock.
+  for (size_t i = 0; i < run.stamps.size(); ++i) {
+    if (run.stamps[i] > 6.0) {
+      EXPECT_LT(run.alias_probabilities[i], 1e-3) << "at t = " << run.stamps[i];
+    }
+  }
   EXPECT_LT(worst_last_2s, 0.5);
   EXPECT_LT(radToDeg(worst_yaw_last_2s), 0.5);
+}
+
+TEST(LandingEstimator, ReportsTheOneSpacingAliasWhenTheNearestPairIsDead) {
+  // Without the nearest pair the rows one spacing further on fit the lights as well as the
+  // truth (the far end, where that pose has its extra pair, is unresolved). Which is likelier
+  // depends on how often beacons fail: told that they do, the estimator must cover the other
+  // pose with its covariance and withhold integrity, whichever the cloud settles on.
+  const test::TruthPose start = test::approachPose(0.0, kStartDistance);
+  EstimatorConfig config = makeConfig(start, Eigen::Vector4d(20.0, 10.0, 2.0, degToRad(1.0)));
+  config.alias.dead_beacon_probability = 0.3;
+  LandingEstimator estimator(config);
+  RunwayModel lit = estimator.config().runway;
+  lit.beacons.erase(std::remove_if(lit.beacons.begin(), lit.beacons.end(),
+                                   [](const Eigen::Vector2d& b) { return b.x() < -50.0; }),
+                    lit.beacons.end());
+  const ApproachRun run = flyApproach(&estimator, test::makeCamera(false), 10.0, degToRad(2.0), -1.0, -1.0, 0.0, &lit);
+  int tracked = 0;
+  for (size_t i = 0; i < run.stamps.size(); ++i) {
+    if (run.states[i] != EstimatorState::kTracking || run.stamps[i] < 4.0) continue;
+    ++tracked;
+    EXPECT_GT(run.alias_probabilities[i], 1e-3) << "at t = " << run.stamps[i];
+    EXPECT_LT(std::abs(run.along_errors[i]), 3.0 * run.along_sigmas[i]) << "at t = " << run.stamps[i];
+    EXPECT_GE(run.along_sigmas[i], 100.0) << "at t = " << run.stamps[i];
+    // Integrity is withheld from the start, SETTLING for its first integrity/min_tracking_s.
+    if (run.stamps[i] > 6.0) {
+      EXPECT_EQ(run.integrity_verdicts[i], IntegrityVerdict::kAliasNotRuledOut) << "at t = " << run.stamps[i];
+    }
+  }
+  EXPECT_GT(tracked, 100);
 }
 
 TEST(LandingEstimator, TheLightsCorrectTheImusPitchError) {

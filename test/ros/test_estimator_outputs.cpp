@@ -133,6 +133,8 @@ TEST(EstimatorOutputs, GuidanceAndStatusDescribeTheSameFrameAsThePose) {
     EXPECT_GE(s.horizontal_protection_level_m, 0.0f);
     EXPECT_EQ(s.integrity_ok, s.integrity_verdict == beacon_landing::EstimatorStatus::INTEGRITY_OK);
     EXPECT_FALSE(s.integrity_verdict_name.empty());
+    EXPECT_GE(s.alias_probability, 0.0f);
+    EXPECT_LE(s.alias_probability, 1.0f);
     if (s.state == beacon_landing::EstimatorStatus::TRACKING) {
       ++tracked;
       ++verdicts[s.integrity_verdict_name];
@@ -144,6 +146,7 @@ TEST(EstimatorOutputs, GuidanceAndStatusDescribeTheSameFrameAsThePose) {
       EXPECT_LE(s.residual_chi_square, s.residual_chi_square_threshold);
       EXPECT_EQ(s.residual_degrees_of_freedom % 2, 0u);
       EXPECT_GE(s.residual_degrees_of_freedom, 2u);  // at least 4 beacons matched
+      EXPECT_LE(s.alias_probability, 1e-3f);          // integrity means the aliases are ruled out
     }
   }
   EXPECT_GE(compared, 30);

@@ -59,9 +59,11 @@ class BeaconLikelihood {
                     const Eigen::Vector2d& attitude_offset, double match_radius_px) const;
 
   /*! Ideal-pixel projections of the beacons seen from a pose; false entries in \p visible are
-   *  behind the camera or outside the image. */
+   *  behind the camera or outside the image. \p depth, if given, gets each beacon's depth along
+   *  the optical axis, m. */
   void project(const Eigen::Vector3d& position, double yaw, const Eigen::Vector2d& attitude_offset,
-               std::vector<Eigen::Vector2d>* ideal, std::vector<bool>* visible) const;
+               std::vector<Eigen::Vector2d>* ideal, std::vector<bool>* visible,
+               std::vector<double>* depth = nullptr) const;
 
  private:
   /*! Rows of the homography for a particle: h = H * (bx, by, 1). */

@@ -83,6 +83,18 @@ struct IntegrityConfig {
   double min_tracking_s = 5.0;        // integrity/min_tracking_s: no integrity until the lock has held this long
 };
 
+/*! The watch on the layout's aliases (alias_monitor.hpp). */
+struct AliasConfig {
+  bool enabled = true;                 // alias/enabled
+  double overlap_tolerance_m = 1.0;    // alias/overlap_tolerance_m: beacons this close coincide under a shift
+  double min_overlap_fraction = 0.5;   // alias/min_overlap_fraction: of the beacons a shift must map onto beacons
+  int max_aliases = 6;                 // alias/max_aliases: the most overlapping shifts watched
+  double resolution_px = 4.5;          // alias/resolution_px: a ground point this close to a nearer one is not looked at
+  int min_looks = 5;                   // alias/min_looks: frames a point is looked at before it counts
+  double dead_beacon_probability = 0.01;  // alias/dead_beacon_probability: of a beacon being dark
+  double false_light_probability = 0.01;  // alias/false_light_probability: of a steady light where no beacon is
+};
+
 /*! The INS prior: where the approach starts, in the runway frame. */
 struct PriorConfig {
   double x = -1000.0, y = 0.0, z = 52.0, yaw_rad = 0.0;  // initial_pose/{x,y,z,yaw_deg}
@@ -96,6 +108,7 @@ struct EstimatorConfig {
   FilterConfig filter;
   PriorConfig prior;
   IntegrityConfig integrity;
+  AliasConfig alias;
   unsigned random_seed = 1;            // random_seed: 0 seeds from the clock
 
   /*! False with the name of the first parameter that is out of range. */

@@ -29,6 +29,8 @@ enum class IntegrityVerdict {
   kResidualsTooLarge = 4,   // the chi-square test on the residuals failed
   kSettling = 5,            // tracking for less than integrity/min_tracking_s: an along-track alias
                             // (the rows shifted by one spacing) is consistent frame by frame
+  kAliasNotRuledOut = 6,    // a layout alias keeps more than 1 - integrity/confidence of the
+                            // posterior (alias_monitor.hpp): the lights fit it as well
 };
 const char* toString(IntegrityVerdict verdict);
 

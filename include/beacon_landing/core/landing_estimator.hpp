@@ -40,7 +40,8 @@ struct FrameResult {
   double mean_match_distance_px = 0.0;
   double processing_time_ms = 0.0;
   double distance_to_landing_point_m = 0.0;
-  bool reseeded = false;                      // the cloud was re-seeded on this frame
+  bool reseeded = false;                      // the cloud was re-seeded (or moved onto an alias) on this frame
+  double alias_probability = 0.0;             // posterior mass of the layout's aliases (alias_monitor.hpp)
   IntegrityResult integrity;                  // consistency of this frame's lights with the estimate
 };
 
@@ -81,10 +82,11 @@ class LandingEstimator {
   void reseed(const Eigen::Vector3d& position, double yaw_rad, const Eigen::Vector4d& sigma);
   /*! Back to the configured prior; forgets all buffered sensor data (time jumps). */
   void reset();
-  /*! Takes the detector, filter and integrity tunables of \p config (the runway, the prior and
-   *  the seed stay) for the next frame, keeping the particles. Validated like a start-up
-   *  configuration (EstimatorConfig::validate and the camera's size); on failure nothing changes
-   *  and \p error names the parameter. The particle count cannot change. */
+  /*! Takes the detector, filter and integrity tunables of \p config (the runway, the prior, the
+   *  alias watch and the seed stay: the watch would forget what it has seen) for the next
+   *  frame, keeping the particles. Validated like a start-up configuration
+   *  (EstimatorConfig::validate and the camera's size); on failure nothing changes and \p error
+   *  names the parameter. The particle count cannot change. */
   bool reconfigure(const EstimatorConfig& config, std::string* error);
 
   EstimatorState state() const;

@@ -1,0 +1,179 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "beacon_landing/core/alias_monitor.hpp"
+#include "synthetic_scene.hpp"
+
+namespace beacon_landing {
+namespace {
+
+bool containsShift(const std::vector<Eigen::Vector2d>& shifts, double x, double y) {
+  for (const Eigen::Vector2d& s : shifts)
+    if ((s - Eigen::Vector2d(x, y)).norm() < 1e-6) return true;
+  return false;
+}
+
+TEST(LayoutAliases, ARegularLayoutAliasesByWholeSpacingsAlongTheRows) {
+  const std::vector<Eigen::Vector2d> aliases = findLayoutAliases(test::makeRunway().beacons, 1.0, 0.5, 6);
+  ASSERT_EQ(aliases.size(), 6u);
+  for (double spacings : {1.0, 2.0, 3.0}) {
+    EXPECT_TRUE(containsShift(aliases, 100.0 * spacings, 0.0)) << spacings;
+    EXPECT_TRUE(containsShift(aliases, -100.0 * spacings, 0.0)) << spacings;
+  }
+  // One spacing overlaps 14 of 16 beacons, the most of all: it comes first.
+  EXPECT_NEAR(std::abs(aliases[0].x()), 100.0, 1e-9);
+  // Swapping the rows (24 m across) maps only half of them: with a fraction of 0.6 it is none.
+  EXPECT_FALSE(containsShift(findLayoutAliases(test::makeRunway().beacons, 1.0, 0.6, 100), 0.0, 24.0));
+  EXPECT_TRUE(containsShift(findLayoutAliases(test::makeRunway().beacons, 1.0, 0.5, 100), 0.0, 24.0));
+}
+
+TEST(LayoutAliases, SurveyErrorsWithinTheToleranceKeepTheAlias) {
+  std::vector<Eigen::Vector2d> beacons = test::makeRunway().beacons;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> error(-0.3, 0.3);
+  for (Eigen::Vector2d& b : beacons) b += Eigen::Vector2d(error(rng), error(rng));
+  const std::vector<Eigen::Vector2d> aliases = findLayoutAliases(beacons, 1.0, 0.5, 2);
+  ASSERT_EQ(aliases.size(), 2u);
+  EXPECT_NEAR(std::abs(aliases[0].x()), 100.0, 0.3);  // the mean of the coinciding pairs' offsets
+  EXPECT_NEAR(aliases[0].y(), 0.0, 0.3);
+}
+
+TEST(LayoutAliases, AnIrregularLayoutHasNone) {
+  std::vector<Eigen::Vector2d> beacons;
+  for (double x : {-100.0, -30.0, 90.0, 170.0, 330.0, 380.0, 510.0, 600.0}) beacons.emplace_back(x, 12.0);
+  for (double x : {-80.0, 20.0, 60.0, 210.0, 290.0, 440.0, 470.0, 590.0}) beacons.emplace_back(x, -12.0);
+  EXPECT_TRUE(findLayoutAliases(beacons, 1.0, 0.5, 6).empty());
+}
+
+/*! Frames of the synthetic approach as the monitor sees them: lights at the lit beacons'
+ *  projections from the truth, the estimate at the truth. */
+class AliasMonitorTest : public ::testing::Test {
+ protected:
+  AliasMonitorTest() {
+    projection_.setBeacons(runway_.beacons);
+    monitor_.configure(config_, runway_.beacons);
+    field_.reserve(64);
+  }
+
+  /*! One frame at time \p t of the approach with only the beacons \p lit (all when empty), and
+   *  lights at the ground points \p extra. */
+  AliasAssessment frame(double t, const std::vector<bool>& lit = {}, const std::vector<Eigen::Vector2d>& extra = {}) {
+    const test::TruthPose truth = test::approachPose(t);
+    projection_.prepare(camera_, base_to_camera_, truth.roll, truth.pitch);
+    std::vector<Eigen::Vector2d> projected;
+    std::vector<bool> in_view;
+    projection_.project(truth.position, truth.yaw, Eigen::Vector2d::Zero(), &projected, &in_view);
+    std::normal_distribution<double> noise(0.0, 0.2);
+    lights_.clear();
+    for (size_t b = 0; b < projected.size(); ++b)
+      if (in_view[b] && (lit.empty() || lit[b])) lights_.push_back(projected[b] + Eigen::Vector2d(noise(rng_), noise(rng_)));
+    if (!extra.empty()) {
+      BeaconLikelihood extra_projection;
+      extra_projection.setBeacons(extra);
+      extra_projection.prepare(camera_, base_to_camera_, truth.roll, truth.pitch);
+      extra_projection.project(truth.position, truth.yaw, Eigen::Vector2d::Zero(), &projected, &in_view);
+      for (size_t e = 0; e < projected.size(); ++e)
+        if (in_view[e]) lights_.push_back(projected[e]);
+    }
+    field_.build(lights_, camera_.idealBoundsMin().x(), camera_.idealBoundsMin().y(), camera_.idealBoundsSize().x(),
+                 camera_.idealBoundsSize().y(), 48.0);
+    return monitor_.update(truth.position, truth.yaw, truth.roll, truth.pitch, Eigen::Vector2d::Zero(), camera_,
+                           base_to_camera_, field_, 3.0, 1e-3);
+  }
+
+  /*! All beacons but those at \p dead_x. */
+  std::vector<bool> litExcept(double dead_x) const {
+    std::vector<bool> lit;
+    for (const Eigen::Vector2d& b : runway_.beacons) lit.push_back(std::abs(b.x() - dead_x) > 1.0);
+    return lit;
+  }
+
+  AliasConfig config_;
+  RunwayModel runway_ = test::makeRunway();
+  CameraModel camera_ = test::makeCamera();
+  Eigen::Isometry3d base_to_camera_ = test::makeBaseToCamera();
+  BeaconLikelihood projection_;
+  NearestLightField field_;
+  AliasMonitor monitor_;
+  std::vector<Eigen::Vector2d> lights_;
+  std::mt19937 rng_{7};
+};
+
+TEST_F(AliasMonitorTest, TheRowsEndsRuleTheAliasesOut) {
+  // Before any ground point has been looked at config_.min_looks times, nothing is ruled out.
+  EXPECT_NEAR(frame(4.0).probability, 6.0 / 7.0, 1e-9);  // 500 m out
+  AliasAssessment a;
+  for (int i = 1; i <= 25; ++i) a = frame(4.0 + 0.04 * i);
+  // One spacing on, the pose puts the nearest pair on dark ground (two dead beacons); one
+  // spacing back, it has no beacon for the nearest lit pair (two false lights).
+  const double two_points = 2.0 * std::log(0.99 / 0.01);
+  for (size_t k = 0; k < monitor_.aliases().size(); ++k) {
+    const bool one_spacing = std::abs(std::abs(monitor_.aliases()[k].x()) - 100.0) < 1e-6;
+    EXPECT_LE(monitor_.evidence()[k], -two_points + 1e-9) << monitor_.aliases()[k].transpose();
+    if (one_spacing) {
+      EXPECT_NEAR(monitor_.evidence()[k], -two_points, 1e-9);
+    }
+  }
+  EXPECT_LT(a.probability, 1e-3);  // ruled out at the integrity risk
+  EXPECT_FALSE(a.not_ruled_out);
+  EXPECT_EQ(a.spread.norm(), 0.0);
+}
+
+TEST_F(AliasMonitorTest, TheEvidenceHoldsWhileTheRowsEndsAreOutOfSight) {
+  // From 500 m down to 50 m: close in, the nearest pair is out of view and the far end merged,
+  // so the frames cannot tell the aliases apart, but the ground points seen before still can.
+  // The filter's own score would charge the truth for the pair out of view and favour the pose
+  // one spacing back, which still sees it.
+  for (double t = 4.0; t < 22.0; t += 0.04) {
+    const AliasAssessment a = frame(t);
+    if (t > 5.0) {
+      ASSERT_LT(a.probability, 1e-3) << "at " << test::approachPose(t).position.x() << " m";
+    }
+  }
+}
+
+TEST_F(AliasMonitorTest, AGlintIsNoSteadyLightButAHotSpotIs) {
+  // A light where the pose one spacing on puts its nearest beacon (x = -200 m, left row): in
+  // two looks of 26 it is a glint, in every look a hot spot, and a hot spot there makes that pose
+  // as likely as the estimate (one false light against one dead beacon).
+  const std::vector<Eigen::Vector2d> spot{{-200.0, 12.0}};
+  AliasAssessment glint, hot_spot;
+  for (int i = 0; i <= 25; ++i) glint = frame(4.0 + 0.04 * i, {}, i % 13 == 0 ? spot : std::vector<Eigen::Vector2d>{});
+  EXPECT_LT(glint.probability, 1e-3);
+  EXPECT_FALSE(glint.not_ruled_out);
+  monitor_.reset();
+  for (int i = 0; i <= 25; ++i) hot_spot = frame(4.0 + 0.04 * i, {}, spot);
+  EXPECT_GT(hot_spot.probability, 0.3);
+  EXPECT_TRUE(hot_spot.not_ruled_out);
+}
+
+TEST_F(AliasMonitorTest, WithTheNearestPairDeadTheOneSpacingAliasIsNotRuledOut) {
+  // The rows one spacing further on explain the lit beacons exactly: no estimator can tell the
+  // two apart, and the covariance must cover both.
+  AliasAssessment a;
+  for (double t = 4.0; t < 8.0; t += 0.04) a = frame(t, litExcept(-100.0));
+  EXPECT_GT(a.probability, 0.3);
+  EXPECT_TRUE(a.not_ruled_out);
+  EXPECT_GE(std::sqrt(a.spread(0, 0)), 100.0) << "the spread must reach the alias";
+  EXPECT_LT(std::abs(a.spread(0, 1)), 1e-6);  // the aliases lie along the runway
+}
+
+TEST_F(AliasMonitorTest, ResetForgetsTheEvidence) {
+  for (double t = 4.0; t < 5.0; t += 0.04) frame(t);
+  monitor_.reset();
+  for (double e : monitor_.evidence()) EXPECT_EQ(e, 0.0);
+  EXPECT_GT(frame(5.0).probability, 1e-3);
+}
+
+TEST_F(AliasMonitorTest, DisabledWatchesNothing) {
+  config_.enabled = false;
+  monitor_.configure(config_, runway_.beacons);
+  EXPECT_TRUE(monitor_.aliases().empty());
+  const AliasAssessment a = frame(4.0, litExcept(-100.0));
+  EXPECT_EQ(a.probability, 0.0);
+  EXPECT_EQ(a.spread.norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace beacon_landing
