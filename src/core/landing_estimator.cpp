@@ -471,7 +471,13 @@ class LandingEstimator::Impl {
       // The smoothed position replaces the fix, but the covariance stays the fix's: the fixes'
       // errors are correlated over seconds (the IMU's attitude error, gusts), so the smoother's
       // own covariance, which takes them as independent, would be several times too small.
-      if (config_.filter.smooth_position) r->pose.position = smoother_.position();
+      if (config_.filter.smooth_position) {
+        r->pose.position = smoother_.position();
+        // Where the smoothed position and the fix disagree, the truth may be at either: the
+        // covariance must reach the fix (a smoother coasting on a wrong velocity drifts away).
+        const Eigen::Vector3d disagreement = smoother_.position() - p.head<3>();
+        cov.topLeftCorner<3, 3>() += disagreement * disagreement.transpose();
+      }
       // The fix is only as sure as the cloud it was polished from: fresh from acquisition the
       // cloud still spreads over metres that a fix of a dozen lights claims to know to decimetres.
       const int ros_axes[4] = {0, 1, 2, 5};  // the cloud's x y z yaw in the ROS order
