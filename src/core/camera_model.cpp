@@ -18,6 +18,9 @@ constexpr double kMaxNormalizedRadiusSq = 100.0;
 constexpr double kRoundTripTolerancePx = 0.01;
 // The ideal image is kept within this many image sizes of the principal point.
 constexpr double kMaxIdealExtent = 2.0;
+// Largest image accepted: a camera_info claiming more (the fuzzer sent 43 Mpx) is refused
+// rather than letting the detector reserve gigabytes.
+constexpr long long kMaxImagePixels = 4096LL * 4096LL;
 }  // namespace
 
 bool parseDistortionModel(const std::string& name, DistortionModel* model) {
@@ -37,6 +40,11 @@ bool CameraModel::create(int width, int height, const Eigen::Matrix3d& k, Distor
                          const std::vector<double>& d, CameraModel* camera, std::string* error) {
   if (width <= 0 || height <= 0) {
     *error = "image size " + std::to_string(width) + "x" + std::to_string(height) + " is not positive";
+    return false;
+  }
+  if (static_cast<long long>(width) * height > kMaxImagePixels) {
+    *error = "image size " + std::to_string(width) + "x" + std::to_string(height) +
+             " is larger than 4096x4096 pixels (the detector's buffers would take gigabytes)";
     return false;
   }
   if (!k.allFinite() || !(k(0, 0) > 0.0) || !(k(1, 1) > 0.0)) {

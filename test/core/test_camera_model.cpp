@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <opencv2/calib3d.hpp>
 
 #include "beacon_landing/core/beacon_likelihood.hpp"
@@ -71,6 +73,11 @@ TEST(CameraModel, RejectsUncalibratedAndWrongDistortion) {
   EXPECT_FALSE(CameraModel::create(640, 512, k, DistortionModel::kPlumbBob, {0.1, 0.2, 0.0}, &camera, &error));
   EXPECT_NE(error.find("5 coefficients"), std::string::npos);
   EXPECT_FALSE(CameraModel::create(0, 512, k, DistortionModel::kNone, {}, &camera, &error));
+  // A camera_info claiming 43 Mpx (the pipeline fuzzer's) would make the detector reserve 2 GB.
+  Eigen::Matrix3d k_large;
+  k_large << 900, 0, 3000, 0, 900, 2000, 0, 0, 1;
+  EXPECT_FALSE(CameraModel::create(7000, 6200, k_large, DistortionModel::kNone, {}, &camera, &error));
+  EXPECT_NE(error.find("7000x6200"), std::string::npos) << error;
   DistortionModel model;
   EXPECT_FALSE(parseDistortionModel("fisheye9", &model));
   EXPECT_TRUE(parseDistortionModel("rational_polynomial", &model));
@@ -110,6 +117,17 @@ TEST(BeaconLikelihood, HomographyWithAttitudeOffsetsMatchesFullProjection) {
     seen += visible[b];
   }
   EXPECT_GE(seen, 10);
+}
+
+TEST(CameraModel, IdealIsInImageRefusesValuesBeyondIntsRange) {
+  // The likelihood asks it for every projection, however far off; the cast must not be UB.
+  const CameraModel camera = test::makeCamera(true);
+  EXPECT_TRUE(camera.idealIsInImage(camera.cx(), camera.cy()));
+  for (double far : {4.49e307, -4.49e307, 3e9, -3e9, std::numeric_limits<double>::infinity(),
+                     std::numeric_limits<double>::quiet_NaN()}) {
+    EXPECT_FALSE(camera.idealIsInImage(far, camera.cy())) << far;
+    EXPECT_FALSE(camera.idealIsInImage(camera.cx(), far)) << far;
+  }
 }
 
 TEST(CameraModel, StrongBarrelLensPastItsFoldBuilds) {

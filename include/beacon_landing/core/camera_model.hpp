@@ -60,10 +60,12 @@ class CameraModel {
   /*! True when an ideal pixel is seen by the real sensor (maps inside the raw image). Uses a
    *  lookup grid built once in create(), so it costs a few instructions per call. */
   bool idealIsInImage(double u, double v) const {
-    const int gx = static_cast<int>((u - grid_origin_u_) * inv_grid_cell_);
-    const int gy = static_cast<int>((v - grid_origin_v_) * inv_grid_cell_);
-    if (u < grid_origin_u_ || v < grid_origin_v_ || gx >= grid_cols_ || gy >= grid_rows_) return false;
-    return inside_grid_[static_cast<size_t>(gy) * grid_cols_ + gx] != 0;
+    const double gx = (u - grid_origin_u_) * inv_grid_cell_;
+    const double gy = (v - grid_origin_v_) * inv_grid_cell_;
+    // Compared before the cast: converting a double beyond int's range is undefined (the
+    // fuzzer found 1e307), and NaN fails every comparison.
+    if (!(gx >= 0.0 && gy >= 0.0 && gx < grid_cols_ && gy < grid_rows_)) return false;
+    return inside_grid_[static_cast<size_t>(gy) * grid_cols_ + static_cast<size_t>(gx)] != 0;
   }
 
  private:
