@@ -59,8 +59,6 @@ class AliasMonitor {
    *  EstimatorConfig::validate(). */
   void configure(const AliasConfig& config, const std::vector<Eigen::Vector2d>& beacons);
   const std::vector<Eigen::Vector2d>& aliases() const { return aliases_; }
-  /*! Ground points of the estimate and all its aliases, in the estimate's runway frame. */
-  const std::vector<Eigen::Vector2d>& groundPoints() const { return ground_points_; }
 
   /*! Forgets what the ground points looked like (a new lock). */
   void reset();

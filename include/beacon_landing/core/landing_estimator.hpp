@@ -40,7 +40,7 @@ struct FrameResult {
   double mean_match_distance_px = 0.0;
   double processing_time_ms = 0.0;
   double distance_to_landing_point_m = 0.0;
-  bool reseeded = false;                      // the cloud was re-seeded (or moved onto an alias) on this frame
+  bool reseeded = false;                      // the cloud was re-seeded on this frame
   double alias_probability = 0.0;             // posterior mass of the layout's aliases (alias_monitor.hpp)
   IntegrityResult integrity;                  // consistency of this frame's lights with the estimate
 };
