@@ -99,7 +99,8 @@ filter:
                             # to the best one.
   min_mode_mass: 0.8        # default 0.8. Weight that mode must hold for a frame to be usable.
   acquire_frames: 5         # default 5 usable frames in a row to declare TRACKING.
-  reseed_frames: 10         # default 10 poor frames in a row (with beacons) before re-seeding:
+  reseed_frames: 10         # default 10 poor frames in a row (lights in view, fewer matched than
+                            # the two bounds above; a spread cloud is not poor) before re-seeding:
                             # while initialising, from the prior carried forward by the prior
                             # motion above (its sigmas grown with time); after a loss, around
                             # the estimate, lost_spread_growth times its sigma.
@@ -125,11 +126,16 @@ filter:
                             # held the fix 4-9 m behind at 300 m with a 1-2 m sigma for 3 s (seed 3
                             # of the fault scenarios). 16: 45 of 60 fault seeds pass (41 at 4),
                             # crosswind's worst convergence 11.6 s (16.7), roll unchanged.
-  smooth_position: true     # default true. Publish a Kalman filter over the refined positions,
-                            # moved frame to frame by the cloud's velocity: far out it averages the
-                            # single-frame noise of the along-runway position.
-  smoother_diffusion_m2ps: 0.5   # default 0.5 m^2/s. Its random walk beyond the velocity's own
-                            # uncertainty (gusts); larger follows faster, averages less.
+  smooth_position: true     # default true. Publish a constant-velocity Kalman filter over the
+                            # refined positions: far out it averages the single-frame noise of the
+                            # along-runway position. It keeps its own velocity (the cloud's only
+                            # starts it: moved by the cloud's, biased by metres per second for
+                            # seconds, it drifted 6 m at 700 m on default seed 7).
+  smoother_acceleration_noise_m2ps3: 3.0   # default 3 (m/s^2)^2/Hz. White acceleration its velocity
+                            # may take up (gusts, flare, braking); larger follows faster, averages
+                            # less. 1 held the 100 m band's RMS at 5 cm (3.7 at 3), 10 held the
+                            # 500 m band's worst at 0.54 m (0.48 at 3) on four bags.
+  smoother_diffusion_m2ps: 0.05  # default 0.05 m^2/s. Random walk of its position on top.
 
 # --- Integrity (~status integrity_* fields; see README "Integrity") ----------------------------
 integrity:

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <type_traits>
+
+#include "beacon_landing/core/vector_clones.hpp"
 
 namespace beacon_landing {
 
@@ -14,6 +17,7 @@ namespace {
 constexpr int kNeighbourBlocks = 3;
 // Below this the std of a block is quantisation noise, not texture; full scale fraction.
 constexpr double kStdFloor = 1.0 / 1024.0;
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "pass 2 reads its peak flags as little-endian words");
 
 /*! Median of nine by the classic 19-exchange network (Paeth): branch-free, several times
  *  cheaper than nth_element on a run of nine. */
@@ -36,6 +40,34 @@ float median9(float* p) {
 template <typename Pixel>
 using BlockAccumulator = std::conditional_t<sizeof(Pixel) == 1, std::uint32_t, std::uint64_t>;
 
+/*! Pass 1's inner loop: one image row added to the column sums, squares, maxima and saturated
+ *  counts of its block row. */
+template <typename Pixel, typename Accumulator>
+BEACON_LANDING_VECTOR_CLONES void addRowToColumns(const Pixel* row, int width, Pixel saturated_value,
+                                                  Accumulator* sum, Accumulator* sum_sq, Pixel* max,
+                                                  std::uint32_t* saturated) {
+  for (int x = 0; x < width; ++x) {
+    const Accumulator v = row[x];
+    sum[x] += v;
+    sum_sq[x] += v * v;
+    max[x] = std::max(max[x], row[x]);
+    saturated[x] += row[x] >= saturated_value;
+  }
+}
+
+/*! Pass 2's inner loop: flags the local maxima at or above their column's \p level in [x_begin, x_end) of
+ *  \p row, branch-free. Strict against earlier neighbours in raster order, non-strict against
+ *  later ones: exactly one pixel of a flat plateau (a saturated blob) survives. */
+template <typename Pixel>
+BEACON_LANDING_VECTOR_CLONES void flagPeaks(const Pixel* up, const Pixel* row, const Pixel* down, int x_begin,
+                                            int x_end, const Pixel* level, std::uint8_t* is_peak) {
+  for (int x = x_begin; x < x_end; ++x) {
+    const Pixel v = row[x];
+    is_peak[x] = (v >= level[x]) & (v > up[x - 1]) & (v > up[x]) & (v > up[x + 1]) & (v > row[x - 1]) &
+                 (v >= row[x + 1]) & (v >= down[x - 1]) & (v >= down[x]) & (v >= down[x + 1]);
+  }
+}
+
 }  // namespace
 
 BeaconDetector::BeaconDetector(const DetectorConfig& config) : config_(config) {
@@ -53,8 +85,8 @@ void BeaconDetector::reserve(int width, int height) {
   block_max_.resize(blocks);
   columns8_.resize(width);
   columns16_.resize(width);
-  peak_flags_.resize(static_cast<size_t>(width));
-  hot_blocks_.reserve(static_cast<size_t>((width + block - 1) / block));
+  peak_flags_.resize(static_cast<size_t>(width) + 8);
+  hot_runs_.reserve(static_cast<size_t>((width + block - 1) / block));
   const size_t pixels = static_cast<size_t>(width) * height;
   if (region_visited_.size() < pixels) region_visited_.assign(pixels, 0);
   // Never more than the frame holds: the product of the largest blob and detection counts that
@@ -105,16 +137,8 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
     std::fill(col_sum_sq, col_sum_sq + w, Accumulator{0});
     std::fill(col_max, col_max + w, Pixel{0});
     std::fill(col_saturated, col_saturated + w, 0u);
-    for (int y = by * block; y < std::min(h, (by + 1) * block); ++y) {
-      const Pixel* r = row(y);
-      for (int x = 0; x < w; ++x) {
-        const Accumulator v = r[x];
-        col_sum[x] += v;
-        col_sum_sq[x] += v * v;
-        col_max[x] = std::max(col_max[x], r[x]);
-        col_saturated[x] += r[x] >= saturated_value;
-      }
-    }
+    for (int y = by * block; y < std::min(h, (by + 1) * block); ++y)
+      addRowToColumns(row(y), w, saturated_value, col_sum, col_sum_sq, col_max, col_saturated);
     for (int bx = 0; bx < bw; ++bx) {
       const int x_end = std::min(w, (bx + 1) * block);
       Accumulator s = 0, s2 = 0;
@@ -174,50 +198,60 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
   candidates_.clear();
   auto weaker = [](const Candidate& a, const Candidate& b) { return a.amplitude > b.amplitude; };
   std::uint8_t* const is_peak = peak_flags_.data();
-  int hot_row = -1;  // the block row hot_blocks_ lists the blocks of
+  Pixel* const level = columns.level.data();
+  int hot_row = -1;  // the block row hot_runs_ lists the runs of
   for (int y = 1; y < h - 1; ++y) {
     const Pixel* up = row(y - 1);
     const Pixel* r = row(y);
     const Pixel* down = row(y + 1);
     const int by = y / block;
     if (by != hot_row) {
+      // Once per block row: the hot blocks, merged into runs so that the peak test sweeps each
+      // run in one loop, and each column's level (an integer pixel is at or above the threshold
+      // exactly when it reaches its ceiling).
       hot_row = by;
-      hot_blocks_.clear();
+      hot_runs_.clear();
       for (int bx = 0; bx < bw; ++bx) {
         const size_t bi = static_cast<size_t>(by) * bw + bx;
-        if (block_max_[bi] >= block_threshold_[bi]) hot_blocks_.push_back(bx);
+        if (!(block_max_[bi] >= block_threshold_[bi])) continue;
+        const int x_begin = std::max(1, bx * block), x_end = std::min(w - 1, (bx + 1) * block);
+        if (x_begin >= x_end) continue;
+        std::fill(level + x_begin, level + x_end, static_cast<Pixel>(std::ceil(block_threshold_[bi])));
+        if (!hot_runs_.empty() && hot_runs_.back().end == x_begin) {
+          hot_runs_.back().end = x_end;
+        } else {
+          hot_runs_.push_back(ColumnRun{x_begin, x_end});
+        }
       }
     }
-    for (const int bx : hot_blocks_) {
-      const size_t bi = static_cast<size_t>(by) * bw + bx;
-      const float threshold = block_threshold_[bi];
-      // An integer pixel is at or above the threshold exactly when it reaches its ceiling.
-      const Pixel level = static_cast<Pixel>(std::ceil(threshold));
-      const int x_begin = std::max(1, bx * block), x_end = std::min(w - 1, (bx + 1) * block);
-      // Strict against earlier neighbours in raster order, non-strict against later ones:
-      // exactly one pixel of a flat plateau (a saturated blob) survives.
-      for (int x = x_begin; x < x_end; ++x) {
-        const Pixel v = r[x];
-        is_peak[x] = (v >= level) & (v > up[x - 1]) & (v > up[x]) & (v > up[x + 1]) & (v > r[x - 1]) &
-                     (v >= r[x + 1]) & (v >= down[x - 1]) & (v >= down[x]) & (v >= down[x + 1]);
-      }
-      const double background = robust_mean_[bi] * full_scale;
-      for (int x = x_begin; x < x_end; ++x) {
-        if (!is_peak[x]) continue;
-        // A light spreads over its neighbours (a PSF is wider than a pixel); a lone hot pixel
-        // or a noise spike does not.
-        const double excess = r[x] - background;
-        const double support = (up[x] - background) + (down[x] - background) + (r[x - 1] - background) +
-                               (r[x + 1] - background);
-        if (support < config_.min_support * excess) continue;
-        const Candidate c{static_cast<float>(excess / full_scale), x, y};
-        if (candidates_.size() < keep) {
-          candidates_.push_back(c);
-          std::push_heap(candidates_.begin(), candidates_.end(), weaker);
-        } else if (c.amplitude > candidates_.front().amplitude) {
-          std::pop_heap(candidates_.begin(), candidates_.end(), weaker);
-          candidates_.back() = c;
-          std::push_heap(candidates_.begin(), candidates_.end(), weaker);
+    for (const ColumnRun& run : hot_runs_) {
+      flagPeaks(up, r, down, run.begin, run.end, level, is_peak);
+      // Peaks are rare: the flags are read eight at a time (little-endian: flag k is byte k), and
+      // only set ones are looked at.
+      for (int x8 = run.begin; x8 < run.end; x8 += 8) {
+        std::uint64_t flags;
+        std::memcpy(&flags, is_peak + x8, sizeof flags);
+        if (run.end - x8 < 8) flags &= (std::uint64_t{1} << (8 * (run.end - x8))) - 1;  // beyond the run: stale
+        while (flags != 0) {
+          const int x = x8 + (__builtin_ctzll(flags) >> 3);
+          flags &= flags - 1;  // each flag is 0 or 1: this clears the lowest set one
+          const size_t bi = static_cast<size_t>(by) * bw + x / block;
+          const double background = robust_mean_[bi] * full_scale;
+          // A light spreads over its neighbours (a PSF is wider than a pixel); a lone hot pixel
+          // or a noise spike does not.
+          const double excess = r[x] - background;
+          const double support = (up[x] - background) + (down[x] - background) + (r[x - 1] - background) +
+                                 (r[x + 1] - background);
+          if (support < config_.min_support * excess) continue;
+          const Candidate c{static_cast<float>(excess / full_scale), x, y};
+          if (candidates_.size() < keep) {
+            candidates_.push_back(c);
+            std::push_heap(candidates_.begin(), candidates_.end(), weaker);
+          } else if (c.amplitude > candidates_.front().amplitude) {
+            std::pop_heap(candidates_.begin(), candidates_.end(), weaker);
+            candidates_.back() = c;
+            std::push_heap(candidates_.begin(), candidates_.end(), weaker);
+          }
         }
       }
     }

@@ -6,6 +6,7 @@
 
 #include "beacon_landing/core/fast_sincos.hpp"
 #include "beacon_landing/core/geometry.hpp"
+#include "beacon_landing/core/vector_clones.hpp"
 
 namespace beacon_landing {
 
@@ -41,48 +42,71 @@ void BeaconLikelihood::prepare(const CameraModel& camera, const Eigen::Isometry3
   camera_ = &camera;
   roll_ = roll;
   pitch_ = pitch;
-  roll_sc_ = SinCos{std::sin(roll), std::cos(roll)};
-  pitch_sc_ = SinCos{std::sin(pitch), std::cos(pitch)};
-  k_camera_ = camera.K() * base_to_camera.linear().transpose();
-  k_camera_offset_ = k_camera_ * base_to_camera.translation();
-}
-
-Eigen::Matrix3d BeaconLikelihood::homography(double x, double y, double z, double yaw, double roll_offset,
-                                             double pitch_offset) const {
-  // Camera point of beacon b = (bx, by, 0) seen from T:
-  //   K R_bc^T (R^T Rz(-yaw) (b - T) - t_bc),  R = Ry(pitch + pitch offset) Rx(roll + roll offset),
-  // the angles' sines and cosines by the addition theorems. M = R^T Rz(-yaw) [e1 e2 -T] is
-  // written out (its zeros skipped): one 3x3 product per particle, not three.
-  const SinCos yaw_sc = fastSinCos(yaw);
-  const double c = yaw_sc.cos, s = yaw_sc.sin;
-  const double gx = -(c * x + s * y), gy = s * x - c * y;
-  const double cro = smallCos(roll_offset), sro = smallSin(roll_offset);
-  const double cpo = smallCos(pitch_offset), spo = smallSin(pitch_offset);
-  const double cr = roll_sc_.cos * cro - roll_sc_.sin * sro, sr = roll_sc_.sin * cro + roll_sc_.cos * sro;
-  const double cp = pitch_sc_.cos * cpo - pitch_sc_.sin * spo, sp = pitch_sc_.sin * cpo + pitch_sc_.cos * spo;
-  // R^T = [cp 0 -sp; sp*sr cr cp*sr; sp*cr -sr cp*cr]
-  const double spsr = sp * sr, spcr = sp * cr, cpsr = cp * sr, cpcr = cp * cr;
-  Eigen::Matrix3d m;
-  m << c * cp, s * cp, gx * cp + z * sp,                                 //
-      c * spsr - s * cr, s * spsr + c * cr, gx * spsr + gy * cr - z * cpsr,  //
-      c * spcr + s * sr, s * spcr - c * sr, gx * spcr - gy * sr - z * cpcr;
-  Eigen::Matrix3d h = k_camera_ * m;
-  h.col(2) -= k_camera_offset_;
-  return h;
+  basis_.roll = SinCos{std::sin(roll), std::cos(roll)};
+  basis_.pitch = SinCos{std::sin(pitch), std::cos(pitch)};
+  const Eigen::Matrix3d k_camera = camera.K() * base_to_camera.linear().transpose();
+  const Eigen::Vector3d k_camera_offset = k_camera * base_to_camera.translation();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) basis_.k_camera[3 * r + c] = k_camera(r, c);
+    basis_.k_camera_offset[r] = k_camera_offset(r);
+  }
 }
 
 void BeaconLikelihood::setBeacons(const std::vector<Eigen::Vector2d>& beacons) {
   beacons_ = beacons;
   const size_t n = beacons.size();
-  for (auto* v : {&beacon_x_, &beacon_y_, &depth_, &ideal_u_, &ideal_v_, &distance_sq_, &cost_}) v->resize(n);
+  for (auto* v : {&beacon_x_, &beacon_y_}) v->resize(n);
   for (size_t b = 0; b < n; ++b) {
     beacon_x_[b] = beacons[b].x();
     beacon_y_[b] = beacons[b].y();
   }
 }
 
-void BeaconLikelihood::accumulate(const NearestLightField& field, const LikelihoodParameters& lp,
-                                  ParticleSet* particles) const {
+namespace {
+
+/*! The homography of one particle, row-major into \p h: h * (bx, by, 1) is the camera point
+ *  of beacon (bx, by, 0), K R_bc^T (R^T Rz(-yaw) (b - T) - t_bc), R = Ry(pitch + pitch offset)
+ *  Rx(roll + roll offset), the angles' sines and cosines by the addition theorems.
+ *  M = R^T Rz(-yaw) [e1 e2 -T] is written out (its zeros skipped): one 3x3 product, not three. */
+inline void particleHomography(const BeaconLikelihood::ProjectionBasis& basis, double x, double y, double z,
+                               double yaw, double roll_offset, double pitch_offset, double h[9]) {
+  const SinCos yaw_sc = fastSinCos(yaw);
+  const double c = yaw_sc.cos, s = yaw_sc.sin;
+  const double gx = -(c * x + s * y), gy = s * x - c * y;
+  const double cro = smallCos(roll_offset), sro = smallSin(roll_offset);
+  const double cpo = smallCos(pitch_offset), spo = smallSin(pitch_offset);
+  const SinCos& roll = basis.roll;
+  const SinCos& pitch = basis.pitch;
+  const double cr = roll.cos * cro - roll.sin * sro, sr = roll.sin * cro + roll.cos * sro;
+  const double cp = pitch.cos * cpo - pitch.sin * spo, sp = pitch.sin * cpo + pitch.cos * spo;
+  // R^T = [cp 0 -sp; sp*sr cr cp*sr; sp*cr -sr cp*cr]
+  const double spsr = sp * sr, spcr = sp * cr, cpsr = cp * sr, cpcr = cp * cr;
+  const double m[9] = {c * cp,           s * cp,           gx * cp + z * sp,
+                       c * spsr - s * cr, s * spsr + c * cr, gx * spsr + gy * cr - z * cpsr,
+                       c * spcr + s * sr, s * spcr - c * sr, gx * spcr - gy * sr - z * cpcr};
+  const double* k = basis.k_camera;
+  for (int r = 0; r < 3; ++r) {
+    for (int col = 0; col < 3; ++col)
+      h[3 * r + col] = k[3 * r] * m[col] + k[3 * r + 1] * m[3 + col] + k[3 * r + 2] * m[6 + col];
+    h[3 * r + 2] -= basis.k_camera_offset[r];
+  }
+}
+
+/*! Everything the per-particle loop reads besides the particles. */
+struct ScoringInputs {
+  const BeaconLikelihood::ProjectionBasis* basis;
+  const CameraModel* camera;
+  const NearestLightField* field;
+  const LikelihoodParameters* parameters;
+  const double *beacon_x, *beacon_y;
+  int beacon_count;
+};
+
+BEACON_LANDING_VECTOR_CLONES
+void scoreParticles(const ScoringInputs& in, ParticleSet* particles) {
+  const NearestLightField& field = *in.field;
+  const CameraModel& camera = *in.camera;
+  const LikelihoodParameters& lp = *in.parameters;
   const double cap = field.cap();
   // An unseen beacon is scored at the cap: sqrt(cap * cap) == cap in IEEE arithmetic, so it
   // costs exactly the cost of the cap.
@@ -93,59 +117,70 @@ void BeaconLikelihood::accumulate(const NearestLightField& field, const Likeliho
   const double radius_sq = lp.match_radius_px * lp.match_radius_px;
   const double p = lp.p_px, q = lp.q;
   const int n = particles->size();
-  const int beacon_count = static_cast<int>(beacons_.size());
-  const double* bx = beacon_x_.data();
-  const double* by = beacon_y_.data();
-  double* depth = depth_.data();
-  double* u = ideal_u_.data();
-  double* v = ideal_v_.data();
-  double* d_sq = distance_sq_.data();
-  double* cost = cost_.data();
+  // The beacons go in chunks through stack arrays: the compiler then knows that their stores
+  // leave the field and the camera alone, and keeps those in registers across the lookups.
+  constexpr int kChunk = 16;
+  double depth[kChunk], u[kChunk], v[kChunk], d_sq[kChunk];
   for (int i = 0; i < n; ++i) {
-    const Eigen::Matrix3d h = homography(particles->x[i], particles->y[i], particles->z[i], particles->yaw[i],
-                                         particles->roll_offset[i], particles->pitch_offset[i]);
-    // Three stages per particle: the projections and the robust costs are branch-free loops the
-    // compiler vectorises; only the lookups in between branch. A beacon behind the camera gets
-    // a meaningless projection in stage 1 that stage 2 never reads.
-    const double h00 = h(0, 0), h01 = h(0, 1), h02 = h(0, 2), h10 = h(1, 0), h11 = h(1, 1), h12 = h(1, 2),
-                 h20 = h(2, 0), h21 = h(2, 1), h22 = h(2, 2);
-    for (int b = 0; b < beacon_count; ++b) {
-      const double w = h20 * bx[b] + h21 * by[b] + h22;
-      const double inv_w = 1.0 / w;
-      depth[b] = w;
-      u[b] = (h00 * bx[b] + h01 * by[b] + h02) * inv_w;
-      v[b] = (h10 * bx[b] + h11 * by[b] + h12) * inv_w;
-    }
-    std::uint64_t claimed = 0;
-    for (int b = 0; b < beacon_count; ++b) {
-      d_sq[b] = cap_sq;
-      if (!(depth[b] >= kMinDepthM) || !camera_->idealIsInImage(u[b], v[b])) continue;
-      int light;
-      d_sq[b] = field.nearestSquared(u[b], v[b], &light);
-      // Branch-free: whether a beacon claims its light is data-dependent and mispredicts.
-      const bool claims = (d_sq[b] <= radius_sq) & (static_cast<unsigned>(light) < 64u);
-      claimed |= std::uint64_t{claims} << (static_cast<unsigned>(light) & 63u);
-    }
-    if (q == 1.0) {
-      for (int b = 0; b < beacon_count; ++b) {
-        const double d = std::sqrt(d_sq[b]);
-        cost[b] = d / (d + p);
-      }
-    } else {
-      for (int b = 0; b < beacon_count; ++b) cost[b] = robustCost(std::sqrt(d_sq[b]), p, q);
-    }
+    double h[9];
+    particleHomography(*in.basis, particles->x[i], particles->y[i], particles->z[i], particles->yaw[i],
+                       particles->roll_offset[i], particles->pitch_offset[i], h);
     double total = 0.0;  // summed in beacon order, as a scalar loop would
-    for (int b = 0; b < beacon_count; ++b) total += cost[b];
+    std::uint64_t claimed = 0;
+    for (int first = 0; first < in.beacon_count; first += kChunk) {
+      const int count = std::min(kChunk, in.beacon_count - first);
+      const double* bx = in.beacon_x + first;
+      const double* by = in.beacon_y + first;
+      // Three stages: the projections and the robust costs are branch-free loops the compiler
+      // vectorises; only the lookups in between branch. A beacon behind the camera gets a
+      // meaningless projection in stage 1 that stage 2 never reads.
+      for (int b = 0; b < count; ++b) {
+        const double w = h[6] * bx[b] + h[7] * by[b] + h[8];
+        const double inv_w = 1.0 / w;
+        depth[b] = w;
+        u[b] = (h[0] * bx[b] + h[1] * by[b] + h[2]) * inv_w;
+        v[b] = (h[3] * bx[b] + h[4] * by[b] + h[5]) * inv_w;
+      }
+      for (int b = 0; b < count; ++b) {
+        d_sq[b] = cap_sq;
+        if (!(depth[b] >= kMinDepthM) || !camera.idealIsInImage(u[b], v[b])) continue;
+        int light;
+        d_sq[b] = field.nearestSquared(u[b], v[b], &light);
+        // Branch-free: whether a beacon claims its light is data-dependent and mispredicts.
+        const bool claims = (d_sq[b] <= radius_sq) & (static_cast<unsigned>(light) < 64u);
+        claimed |= std::uint64_t{claims} << (static_cast<unsigned>(light) & 63u);
+      }
+      if (q == 1.0) {
+        for (int b = 0; b < count; ++b) {
+          const double d = std::sqrt(d_sq[b]);
+          d_sq[b] = d / (d + p);  // now the cost
+        }
+      } else {
+        for (int b = 0; b < count; ++b) d_sq[b] = robustCost(std::sqrt(d_sq[b]), p, q);
+      }
+      for (int b = 0; b < count; ++b) total += d_sq[b];
+    }
     const int unexplained = claimable - bitCount(claimed);
     particles->log_weight[i] -= lp.gain * (total + lp.unexplained_light_cost * unexplained);
   }
 }
 
+}  // namespace
+
+void BeaconLikelihood::accumulate(const NearestLightField& field, const LikelihoodParameters& lp,
+                                  ParticleSet* particles) const {
+  const ScoringInputs inputs{&basis_, camera_, &field, &lp, beacon_x_.data(), beacon_y_.data(),
+                             static_cast<int>(beacons_.size())};
+  scoreParticles(inputs, particles);
+}
+
 void BeaconLikelihood::project(const Eigen::Vector3d& position, double yaw, const Eigen::Vector2d& attitude_offset,
                                std::vector<Eigen::Vector2d>* ideal, std::vector<bool>* visible,
                                std::vector<double>* depth) const {
-  const Eigen::Matrix3d h =
-      homography(position.x(), position.y(), position.z(), yaw, attitude_offset.x(), attitude_offset.y());
+  double h_rows[9];
+  particleHomography(basis_, position.x(), position.y(), position.z(), yaw, attitude_offset.x(),
+                     attitude_offset.y(), h_rows);
+  const Eigen::Matrix3d h = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(h_rows);
   ideal->resize(beacons_.size());
   visible->resize(beacons_.size());
   if (depth != nullptr) depth->resize(beacons_.size());

@@ -103,6 +103,7 @@ bool EstimatorConfig::validate(std::string* error) const {
   c.inRange("filter/attitude_sigma_deg", filter.attitude_sigma_deg, 0.001, 20.0);
   c.inRange("filter/attitude_offset_time_constant_s", filter.attitude_offset_time_constant_s, 0.1, 1e6);
   c.positive("filter/centroid_sigma_px", filter.centroid_sigma_px);
+  c.positive("filter/smoother_acceleration_noise_m2ps3", filter.smoother_acceleration_noise_m2ps3);
   c.positive("filter/smoother_diffusion_m2ps", filter.smoother_diffusion_m2ps);
   c.inRange("filter/refine_prior_inflation", filter.refine_prior_inflation, 1.0, 1000.0);
   c.inRange("filter/imu_max_extrapolation_s", filter.imu_max_extrapolation_s, 0.0, 1.0);

@@ -384,6 +384,7 @@ class LandingEstimator::Impl {
 
   static PositionSmootherOptions smootherOptions(const FilterConfig& f) {
     PositionSmootherOptions options;
+    options.acceleration_noise_m2ps3 = f.smoother_acceleration_noise_m2ps3;
     options.diffusion_m2ps = f.smoother_diffusion_m2ps;
     return options;
   }
@@ -412,7 +413,10 @@ class LandingEstimator::Impl {
     usable_streak_ = usable ? usable_streak_ + 1 : 0;
     if (usable) last_usable_stamp_ = stamp;
     const bool lights_present = static_cast<int>(detections_.size()) >= f.min_matched_beacons;
-    poor_streak_ = (!usable && lights_present) ? poor_streak_ + 1 : 0;
+    // Poor is an estimate that does not explain the lights. A cloud that explains them but still
+    // spreads along the runway (far out) is converging: re-seeding it for that started it over
+    // every 0.4 s and held default seed 3 in INITIALIZING for 8 s.
+    poor_streak_ = (!isUsable(match) && lights_present) ? poor_streak_ + 1 : 0;
 
     switch (state_) {
       case EstimatorState::kTracking:

@@ -37,8 +37,12 @@ void PoseRefiner::setGeometry(const CameraModel& camera, const Eigen::Isometry3d
   association_.assign(beacons.size(), -1);
 }
 
-bool PoseRefiner::project(const PoseVector& pose, const Eigen::Vector2d& beacon, Eigen::Vector2d* pixel) const {
-  const Eigen::Isometry3d runway_to_camera = (bodyPose(pose) * base_to_camera_).inverse();
+Eigen::Isometry3d PoseRefiner::runwayToCamera(const PoseVector& pose) const {
+  return (bodyPose(pose) * base_to_camera_).inverse();
+}
+
+bool PoseRefiner::project(const Eigen::Isometry3d& runway_to_camera, const Eigen::Vector2d& beacon,
+                          Eigen::Vector2d* pixel) const {
   const Eigen::Vector3d pc = runway_to_camera * Eigen::Vector3d(beacon.x(), beacon.y(), 0.0);
   if (pc.z() < kMinDepthM) return false;
   *pixel = (camera_->K() * (pc / pc.z())).head<2>();
@@ -66,9 +70,10 @@ RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& 
   std::vector<int>& owner = owner_;
   best_distance.assign(lights.size(), 1e300);
   owner.assign(lights.size(), -1);
+  const Eigen::Isometry3d prior_view = runwayToCamera(prior);
   for (size_t b = 0; b < beacons_.size(); ++b) {
     Eigen::Vector2d pixel;
-    if (!project(prior, beacons_[b], &pixel) || !camera_->idealIsInImage(pixel.x(), pixel.y())) continue;
+    if (!project(prior_view, beacons_[b], &pixel) || !camera_->idealIsInImage(pixel.x(), pixel.y())) continue;
     int light = -1;
     const double d = field.nearest(pixel.x(), pixel.y(), &light);
     if (light < 0 || d > options.association_radius_px || d >= best_distance[light]) continue;
@@ -91,19 +96,26 @@ RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& 
     information = prior_information;
     PoseVector gradient = prior_information * difference(x, prior);
     double sum_sq = 0.0;
+    // The views of the pose and of its twelve central-difference neighbours, once per iteration.
+    const Eigen::Isometry3d view = runwayToCamera(x);
+    Eigen::Isometry3d view_plus[6], view_minus[6];
+    for (int k = 0; k < 6; ++k) {
+      PoseVector plus = x, minus = x;
+      plus(k) += steps[k];
+      minus(k) -= steps[k];
+      view_plus[k] = runwayToCamera(plus);
+      view_minus[k] = runwayToCamera(minus);
+    }
     for (size_t b = 0; b < beacons_.size(); ++b) {
       if (association_[b] < 0) continue;
       Eigen::Vector2d pixel;
-      if (!project(x, beacons_[b], &pixel)) continue;
+      if (!project(view, beacons_[b], &pixel)) continue;
       const Eigen::Vector2d r = pixel - lights[static_cast<size_t>(association_[b])];
       Eigen::Matrix<double, 2, 6> j;
       for (int k = 0; k < 6; ++k) {
-        PoseVector plus = x, minus = x;
-        plus(k) += steps[k];
-        minus(k) -= steps[k];
         Eigen::Vector2d p_plus, p_minus;
-        project(plus, beacons_[b], &p_plus);
-        project(minus, beacons_[b], &p_minus);
+        project(view_plus[k], beacons_[b], &p_plus);
+        project(view_minus[k], beacons_[b], &p_minus);
         j.col(k) = (p_plus - p_minus) / (2.0 * steps[k]);
       }
       const double norm = r.norm();

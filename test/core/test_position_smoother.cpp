@@ -1,7 +1,9 @@
-// The position smoother: it averages independent fixes, follows the motion, rejects a lone
-// outlier and restarts on a persistent jump (a new lock) or after a gap.
+// The position smoother: it averages independent fixes, follows the motion with a velocity of its
+// own (not the cloud's), coasts through a short run of outliers, and restarts on a persistent
+// jump (a new lock) or after a gap.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "beacon_landing/core/fast_random.hpp"
@@ -40,19 +42,49 @@ TEST(PositionSmoother, AveragesNoisyFixesAndFollowsTheMotion) {
   EXPECT_LT(smoother.covariance().trace(), fix_covariance.trace() / 9.0);
 }
 
-TEST(PositionSmoother, RejectsALoneOutlierAndRestartsOnAPersistentJump) {
+// The cloud's mean velocity is biased for seconds at a time (4-7 m/s at 900 m on the default
+// approach). It only starts the smoother: from there the fixes tell the velocity.
+TEST(PositionSmoother, TakesItsVelocityFromTheFixesNotFromABiasedCloud) {
   PositionSmoother smoother;
+  FastRandom random(3);
+  const double sigma = 2.5;  // a fix at 800 m
+  const Eigen::Matrix3d fix_covariance = Eigen::Matrix3d::Identity() * sigma * sigma;
+  const Eigen::Vector3d biased_velocity = kVelocity + Eigen::Vector3d(5.0, 0.0, 0.0);
+  const Eigen::Matrix3d cloud_velocity_covariance = Eigen::Matrix3d::Identity() * 9.0;
+  // The bias shows in the mean error along the motion; the fixes' noise averages out of it.
+  double along_error_sum = 0.0, velocity_error_sum = 0.0;
+  int counted = 0;
+  for (int k = 0; k < 250; ++k) {
+    const double t = k * kFrameS;
+    const Eigen::Vector3d fix = truthAt(t) + sigma * Eigen::Vector3d(random.gaussian(), random.gaussian(), random.gaussian());
+    smoother.update(t, biased_velocity, cloud_velocity_covariance, fix, fix_covariance);
+    if (t < 3.0) continue;
+    along_error_sum += smoother.position().x() - truthAt(t).x();
+    velocity_error_sum += smoother.velocity().x() - kVelocity.x();
+    ++counted;
+  }
+  // Moved by the biased velocity, the smoother of before (its diffusion 0.5 m^2/s) stood 2.5 m
+  // ahead on average.
+  EXPECT_LT(std::abs(along_error_sum / counted), 0.5);
+  EXPECT_LT(std::abs(velocity_error_sum / counted), 0.5);
+}
+
+TEST(PositionSmoother, CoastsThroughAShortRunOfOutliersAndRestartsOnAPersistentJump) {
+  const PositionSmootherOptions options;
+  PositionSmoother smoother(options);
   const Eigen::Matrix3d fix_covariance = Eigen::Matrix3d::Identity() * 0.01;
   int k = 0;
   for (; k < 50; ++k) smoother.update(k * kFrameS, kVelocity, kNoVelocityError, truthAt(k * kFrameS), fix_covariance);
-  const Eigen::Vector3d jump(100.0, 0.0, 0.0);  // one beacon spacing
+  // A fix pulled 3 m off by a hot spot for a few frames (clutter seed 4 on the rollout) must not
+  // move the estimate; one beacon spacing for good is a new lock.
+  const Eigen::Vector3d jump(3.0, 0.5, 0.0);
+  for (int outlier = 1; outlier < options.restart_after_outliers; ++outlier, ++k) {
+    smoother.update(k * kFrameS, kVelocity, kNoVelocityError, truthAt(k * kFrameS) + jump, fix_covariance);
+    EXPECT_LT((smoother.position() - truthAt(k * kFrameS)).norm(), 0.05) << "outlier " << outlier << " moved it";
+  }
   smoother.update(k * kFrameS, kVelocity, kNoVelocityError, truthAt(k * kFrameS) + jump, fix_covariance);
-  EXPECT_LT((smoother.position() - truthAt(k * kFrameS)).norm(), 0.5) << "a lone outlier moved the estimate";
-  ++k;
-  smoother.update(k * kFrameS, kVelocity, kNoVelocityError, truthAt(k * kFrameS) + jump, fix_covariance);
-  ++k;
-  smoother.update(k * kFrameS, kVelocity, kNoVelocityError, truthAt(k * kFrameS) + jump, fix_covariance);
-  EXPECT_LT((smoother.position() - truthAt(k * kFrameS) - jump).norm(), 1e-9) << "three in a row restart on the fix";
+  EXPECT_LT((smoother.position() - truthAt(k * kFrameS) - jump).norm(), 1e-9)
+      << options.restart_after_outliers << " in a row restart on the fix";
 }
 
 TEST(PositionSmoother, RestartsAfterAGapOrAReset) {

@@ -60,18 +60,23 @@ class BeaconDetector {
     std::vector<Accumulator> sum, sum_sq;
     std::vector<Pixel> max;
     std::vector<std::uint32_t> saturated;
+    std::vector<Pixel> level;  // pass 2: per column, the lowest value that reaches its block's threshold
     void resize(int width) {
       const size_t n = static_cast<size_t>(width);
       sum.resize(n);
       sum_sq.resize(n);
       max.resize(n);
       saturated.resize(n);
+      level.resize(n);
     }
   };
   ColumnScratch<std::uint32_t, std::uint8_t> columns8_;
   ColumnScratch<std::uint64_t, std::uint16_t> columns16_;
-  std::vector<std::uint8_t> peak_flags_;  // pass 2: local-maximum flags of a run, per column
-  std::vector<int> hot_blocks_;          // pass 2: blocks of a block row that reach their threshold
+  std::vector<std::uint8_t> peak_flags_;  // pass 2: local-maximum flags of a run, per column (+8 padding)
+  struct ColumnRun {
+    int begin, end;
+  };
+  std::vector<ColumnRun> hot_runs_;  // pass 2: runs of adjacent blocks of a block row that reach their threshold
   struct Candidate {
     float amplitude;
     int x, y;

@@ -65,22 +65,22 @@ class BeaconLikelihood {
                std::vector<Eigen::Vector2d>* ideal, std::vector<bool>* visible,
                std::vector<double>* depth = nullptr) const;
 
- private:
-  /*! Rows of the homography for a particle: h = H * (bx, by, 1). */
-  Eigen::Matrix3d homography(double x, double y, double z, double yaw, double roll_offset,
-                             double pitch_offset) const;
+  /*! What every particle's homography shares in a frame, in plain arrays: the per-particle
+   *  loop of the .cpp, built for two instruction sets (vector_clones.hpp), reads it. */
+  struct ProjectionBasis {
+    double k_camera[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // K * R_bc^T, row-major
+    double k_camera_offset[3] = {0, 0, 0};             // K * R_bc^T * t_bc
+    // The body's rotation is Ry(pitch) * E * Rx(roll), E = Ry(pitch offset) * Rx(roll offset),
+    // which is Ry(pitch + pitch offset) * Rx(roll + roll offset): the offsets add to the angles.
+    SinCos roll{0.0, 1.0}, pitch{0.0, 1.0};
+  };
 
+ private:
   std::vector<Eigen::Vector2d> beacons_;
   std::vector<double> beacon_x_, beacon_y_;  // the beacons again, one array per coordinate
-  // Per-particle scratch of accumulate(), one entry per beacon.
-  mutable std::vector<double> depth_, ideal_u_, ideal_v_, distance_sq_, cost_;
   const CameraModel* camera_ = nullptr;
-  // The body's rotation is Ry(pitch) * E * Rx(roll), E = Ry(pitch offset) * Rx(roll offset),
-  // which is Ry(pitch + pitch offset) * Rx(roll + roll offset): the offsets add to the angles.
   double roll_ = 0.0, pitch_ = 0.0;
-  SinCos roll_sc_{0.0, 1.0}, pitch_sc_{0.0, 1.0};
-  Eigen::Matrix3d k_camera_ = Eigen::Matrix3d::Identity();     // K * R_bc^T
-  Eigen::Vector3d k_camera_offset_ = Eigen::Vector3d::Zero();  // K * R_bc^T * t_bc
+  ProjectionBasis basis_;
   // Reused by match() so that scoring the estimate does not allocate per frame.
   mutable std::vector<Eigen::Vector2d> match_ideal_;
   mutable std::vector<bool> match_visible_;

@@ -67,7 +67,8 @@ struct FilterConfig {
   double attitude_offset_time_constant_s = 60.0;  // filter/attitude_offset_time_constant_s: its correlation time
   double centroid_sigma_px = 0.3;     // filter/centroid_sigma_px: detector centroid noise for the refinement
   bool smooth_position = true;        // filter/smooth_position: Kalman filter over the refined positions (position_smoother.hpp)
-  double smoother_diffusion_m2ps = 0.5;  // filter/smoother_diffusion_m2ps: its random walk beyond the cloud's velocity
+  double smoother_acceleration_noise_m2ps3 = 3.0;  // filter/smoother_acceleration_noise_m2ps3: white acceleration of its velocity
+  double smoother_diffusion_m2ps = 0.05;  // filter/smoother_diffusion_m2ps: its position random walk on top
   double refine_prior_inflation = 16.0;  // filter/refine_prior_inflation: PF covariance scale used as the refinement's prior
   double imu_max_extrapolation_s = 0.1;  // filter/imu_max_extrapolation_s: image ahead of the newest IMU sample
 };

@@ -54,8 +54,12 @@ class PoseRefiner {
                           const RangeSample* range, double altimeter_sigma_m, const Options& options) const;
 
  private:
-  /*! Ideal-pixel projection of beacon \p b from \p pose; false when behind the camera. */
-  bool project(const PoseVector& pose, const Eigen::Vector2d& beacon, Eigen::Vector2d* pixel) const;
+  /*! The runway-to-camera transform of \p pose: one per pose, not per beacon (its rotation
+   *  takes three sines and cosines). */
+  Eigen::Isometry3d runwayToCamera(const PoseVector& pose) const;
+  /*! Ideal-pixel projection of \p beacon through \p runway_to_camera; false when behind the
+   *  camera. */
+  bool project(const Eigen::Isometry3d& runway_to_camera, const Eigen::Vector2d& beacon, Eigen::Vector2d* pixel) const;
   double predictedRange(const PoseVector& pose, const RangeSample& range) const;
 
   const CameraModel* camera_ = nullptr;

@@ -1,10 +1,16 @@
 #pragma once
 /*! \file position_smoother.hpp
- *  A Kalman filter on the published position. Each frame's refined pose is a single-frame fix:
- *  far out it pins the along-runway position only to metres, and its errors are nearly
- *  independent from frame to frame. Moving the previous estimate by the cloud's velocity and
- *  fusing it with the new fix averages that noise; close in the fixes are centimetre-sharp and
- *  dominate, so the smoother adds no lag there.
+ *  A constant-velocity Kalman filter on the published position. Each frame's refined pose is a
+ *  single-frame fix: far out it pins the along-runway position only to metres, and its errors are
+ *  nearly independent from frame to frame. The filter averages that noise; close in the fixes
+ *  are centimetre-sharp and dominate, so it adds no lag there.
+ *
+ *  Why its own velocity: the particle cloud's mean velocity is known only through the positions
+ *  the cloud has been resampled to, and its error is a bias that lasts seconds (4-7 m/s at 900 m
+ *  on the default approach). A smoother moved by it integrated that bias into metres of drift
+ *  that the fixes, each metres uncertain, pulled back only slowly. The cloud's velocity now only
+ *  starts the filter; from there the fixes alone tell the velocity, to decimetres per second
+ *  within seconds.
  */
 
 #include <Eigen/Core>
@@ -12,13 +18,15 @@
 namespace beacon_landing {
 
 struct PositionSmootherOptions {
-  /*! Random walk of the position beyond the velocity's own uncertainty, m^2 per second (gusts,
-   *  the velocity's error). */
-  double diffusion_m2ps = 0.5;
+  /*! Spectral density of the white acceleration the velocity may take up (gusts, the flare,
+   *  braking), (m/s^2)^2 per Hz. */
+  double acceleration_noise_m2ps3 = 3.0;
+  /*! Random walk of the position on top, m^2 per second. */
+  double diffusion_m2ps = 0.05;
   /*! A fix this many sigmas (Mahalanobis) away from the prediction is an outlier ... */
   double gate_sigma = 5.0;
   /*! ... and this many outliers in a row restart the filter on the fix (a new lock). */
-  int restart_after_outliers = 3;
+  int restart_after_outliers = 12;
   /*! Frames further apart than this restart the filter. */
   double max_gap_s = 0.5;
 };
@@ -29,23 +37,29 @@ class PositionSmoother {
 
   void reset() { active_ = false; }
 
-  /*! Predicts to \p stamp with \p velocity (runway frame, its covariance \p velocity_covariance)
-   *  and fuses the \p fix with covariance \p fix_covariance. */
+  /*! Predicts to \p stamp and fuses the \p fix with covariance \p fix_covariance. \p velocity
+   *  (runway frame, covariance \p velocity_covariance) starts the velocity when the filter
+   *  (re)starts; otherwise the filter keeps its own. */
   void update(double stamp, const Eigen::Vector3d& velocity, const Eigen::Matrix3d& velocity_covariance,
               const Eigen::Vector3d& fix, const Eigen::Matrix3d& fix_covariance);
 
-  const Eigen::Vector3d& position() const { return position_; }
-  const Eigen::Matrix3d& covariance() const { return covariance_; }
+  Eigen::Vector3d position() const { return state_.head<3>(); }
+  Eigen::Vector3d velocity() const { return state_.tail<3>(); }
+  Eigen::Matrix3d covariance() const { return covariance_.topLeftCorner<3, 3>(); }
 
  private:
-  void restart(double stamp, const Eigen::Vector3d& fix, const Eigen::Matrix3d& fix_covariance);
+  using Vector6d = Eigen::Matrix<double, 6, 1>;
+  using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+  void restart(double stamp, const Eigen::Vector3d& velocity, const Eigen::Matrix3d& velocity_covariance,
+               const Eigen::Vector3d& fix, const Eigen::Matrix3d& fix_covariance);
 
   PositionSmootherOptions options_;
   bool active_ = false;
   double stamp_ = 0.0;
   int outliers_in_a_row_ = 0;
-  Eigen::Vector3d position_ = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Identity();
+  Vector6d state_ = Vector6d::Zero();  // position, velocity (runway frame)
+  Matrix6d covariance_ = Matrix6d::Identity();
 };
 
 }  // namespace beacon_landing
