@@ -10,9 +10,9 @@
 #    the `tests` target (what the tests run, not the demo tools).
 # 3. Tests: every gtest and rostest of the package, two at a time, slowest first.
 #
-# Left out: the three measuring tests, test_accuracy_quick (three full simulated landings),
-# test_centroid_noise (two 1000 m landings) and test_exposure_closed_loop (three 1500 m
-# approaches through the full IR renderer: 11-20 s in Release, over 7 min here under load, not
+# Left out: the four measuring tests, test_accuracy_quick (three full simulated landings),
+# test_centroid_noise (two 1000 m landings), test_acquisition (two 8 s acquisitions from 1000 m)
+# and test_exposure_closed_loop (three 1500 m approaches through the full IR renderer: 11-20 s in Release, over 7 min here under load, not
 # finished): 10 to 30x slower under the sanitizers. Their code (simulator, renderer, detector,
 # exposure controller, bag tool) runs under the sanitizers in test_bag_eval_ci,
 # test_beacon_landing_sim and test_core; the measurements themselves run in the normal build
@@ -91,7 +91,7 @@ mkdir -p "$reports"
 export ROS_LOG_DIR=$ws/ros_log
 export BEACON_LANDING_SANITIZED=1   # the rostests allow for frames the slowed node skips
 cd "$ws/build" || fail "no $ws/build"
-skipped="test_accuracy_quick|test_centroid_noise|test_exposure_closed_loop"
+skipped="test_accuracy_quick|test_centroid_noise|test_acquisition|test_exposure_closed_loop"
 # Slowest first, so that the last one running is a short one.
 slowest="test_bag_eval_ci|test_core|bad_input|estimator_outputs|landing_estimator_nodelet|steady_state"
 targets=$(make help | grep -oE "run_tests_beacon_landing_(gtest|rostest)_[A-Za-z0-9_.-]+" | sort -u | grep -vE "$skipped")
