@@ -6,6 +6,13 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
+# Each target's files compile as a few unity units: the ROS, Eigen, OpenCV and gtest headers are
+# parsed, and their templates instantiated, once per unit instead of once per file (a clean
+# Release build: 810 -> 566 CPU-s; the sanitizer build likewise). File-local names therefore must
+# not clash within a target. -DBEACON_LANDING_UNITY_BUILD=OFF compiles file by file (quicker
+# incremental rebuilds while editing; it also shows an include a file forgot).
+option(BEACON_LANDING_UNITY_BUILD "Compile each target as unity units" ON)
+set(CMAKE_UNITY_BUILD ${BEACON_LANDING_UNITY_BUILD})
 # Our own code is warning-free; ROS and OpenCV headers come in as SYSTEM includes below.
 set(BEACON_LANDING_WARNINGS -Wall -Wextra -Wpedantic -Werror)
 

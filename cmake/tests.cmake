@@ -31,12 +31,8 @@ endif()
 # spend their time (estimator, simulator, scorer, the tests' scene renderer, and the core tests,
 # which render their frames in test/core/synthetic_scene.hpp: at -O0 its per-pixel noise, with
 # std::generate_canonical's long-double log on every draw, took half of test_core's time), so
-# that the suite still runs in minutes and the rostests keep their rates. The targets of several files whose
-# files also compile as one (no clashing file-local names) are built as one unit there: the
-# ROS and gtest headers are parsed once per target instead of once per file.
+# that the suite still runs in minutes and the rostests keep their rates.
 if(CATKIN_ENABLE_TESTING AND BEACON_LANDING_SANITIZER_HOT_FLAGS)
-  set_target_properties(beacon_landing_params beacon_landing_eval beacon_landing_ros test_core
-    test_eval_scorer test_beacon_landing_sim landing_bag_eval PROPERTIES UNITY_BUILD ON)
   set(hot_targets beacon_landing_core beacon_landing_sim beacon_landing_eval test_core
     test_steady_state_allocations)
   if(TARGET beacon_landing_test_scene)

@@ -12,7 +12,6 @@ namespace sim {
 namespace {
 
 constexpr double kStep = 0.01;       // integration and knot spacing, s
-constexpr double kGravity = 9.81;
 constexpr double kLateralLookaheadM = 200.0;  // track command: aim this far ahead at the centreline
 constexpr double kTrackTimeConstantS = 3.0;
 constexpr double kBankTimeConstantS = 0.8;

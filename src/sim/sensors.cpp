@@ -11,8 +11,6 @@ namespace sim {
 
 namespace {
 
-constexpr double kGravity = 9.81;
-
 Eigen::Vector3d gaussianVector(FastRandom* random, double sigma) {
   return sigma * Eigen::Vector3d(random->gaussian(), random->gaussian(), random->gaussian());
 }

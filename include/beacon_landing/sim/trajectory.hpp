@@ -12,6 +12,9 @@
 namespace beacon_landing {
 namespace sim {
 
+/*! Gravity's magnitude in the simulated world, m/s^2 (the IMU's specific force, the turns' bank). */
+constexpr double kGravity = 9.81;
+
 /*! One sampled pose of base_link in the runway frame. */
 struct TrajectoryKnot {
   double t = 0.0;
