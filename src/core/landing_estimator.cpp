@@ -177,6 +177,7 @@ class LandingEstimator::Impl {
     const size_t max_lights = static_cast<size_t>(config_.detector.max_detections);
     detections_.reserve(max_lights);
     ideal_lights_.reserve(max_lights);
+    ideal_light_radii_px_.reserve(max_lights);
     light_field_.reserve(max_lights);
     refiner_.reserveLights(max_lights);
     integrity_.reserveLights(max_lights);
@@ -227,7 +228,11 @@ class LandingEstimator::Impl {
     // Detection, in ideal pixels, and the nearest-light field over the ideal image.
     detector_.detect(image, &detections_);
     ideal_lights_.clear();
-    for (const Detection& d : detections_) ideal_lights_.push_back(camera_.pixelToIdeal({d.u, d.v}));
+    ideal_light_radii_px_.clear();
+    for (const Detection& d : detections_) {
+      ideal_lights_.push_back(camera_.pixelToIdeal({d.u, d.v}));
+      ideal_light_radii_px_.push_back(std::sqrt(d.area_px / kPi));  // raw pixels: near enough
+    }
     light_field_.build(ideal_lights_, camera_.idealBoundsMin().x(), camera_.idealBoundsMin().y(),
                  camera_.idealBoundsSize().x(), camera_.idealBoundsSize().y(), config_.filter.max_distance_px);
 
@@ -356,8 +361,8 @@ class LandingEstimator::Impl {
     options.association_radius_px = f.match_radius_px;
     options.centroid_sigma_px = f.centroid_sigma_px;
     options.min_associated = f.min_matched_beacons;
-    refinement_ = refiner_.refine(prior, covariance, light_field_, ideal_lights_, fresh_range ? &range_ : nullptr,
-                                  f.altimeter_sigma_m, options);
+    refinement_ = refiner_.refine(prior, covariance, light_field_, ideal_lights_, ideal_light_radii_px_,
+                                  fresh_range ? &range_ : nullptr, f.altimeter_sigma_m, options);
   }
 
   /*! The estimate against the layout's aliases, on tracked frames (alias_monitor.hpp). */
@@ -572,6 +577,7 @@ class LandingEstimator::Impl {
 
   std::vector<Detection> detections_;
   std::vector<Eigen::Vector2d> ideal_lights_;
+  std::vector<double> ideal_light_radii_px_;  // of each light's blob (half-maximum region)
   PoseHypothesisGenerator hypotheses_{kHypothesisLights, kHypothesisCount};
   std::vector<PoseHypothesis> hypothesis_list_;
   PoseRefiner refiner_;

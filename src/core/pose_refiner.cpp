@@ -57,30 +57,35 @@ double PoseRefiner::predictedRange(const PoseVector& pose, const RangeSample& ra
 
 RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& prior_covariance,
                                      const NearestLightField& field, const std::vector<Eigen::Vector2d>& lights,
-                                     const RangeSample* range, double altimeter_sigma_m,
+                                     const std::vector<double>& light_radii_px, const RangeSample* range, double altimeter_sigma_m,
                                      const Options& options) const {
   RefinementResult result;
   result.pose = prior;
   result.covariance = prior_covariance;
   if (camera_ == nullptr) return result;
 
-  // Associate each beacon to its nearest light; a light claimed twice goes to the closer beacon.
+  // Associate each beacon to its nearest light within the association radius. A light that a
+  // second beacon also falls on (within the radius plus the light's blob diameter: two blobs
+  // closer than that merge) may hold both, its centroid drawn towards the one it is not: it is
+  // left out. Near the horizon a few tenths of a pixel are decimetres of height (a saturated
+  // blob on short final swallowed the two beacons behind it and stood 0.7 px off).
   std::fill(association_.begin(), association_.end(), -1);
-  std::vector<double>& best_distance = best_distance_;
-  std::vector<int>& owner = owner_;
-  best_distance.assign(lights.size(), 1e300);
-  owner.assign(lights.size(), -1);
+  std::vector<int>& claimants = claimants_;
+  claimants.assign(lights.size(), 0);
   const Eigen::Isometry3d prior_view = runwayToCamera(prior);
   for (size_t b = 0; b < beacons_.size(); ++b) {
     Eigen::Vector2d pixel;
     if (!project(prior_view, beacons_[b], &pixel) || !camera_->idealIsInImage(pixel.x(), pixel.y())) continue;
     int light = -1;
     const double d = field.nearest(pixel.x(), pixel.y(), &light);
-    if (light < 0 || d > options.association_radius_px || d >= best_distance[light]) continue;
-    if (owner[light] >= 0) association_[owner[light]] = -1;
-    owner[light] = static_cast<int>(b);
-    best_distance[light] = d;
-    association_[b] = light;
+    if (light < 0) continue;
+    const size_t l = static_cast<size_t>(light);
+    if (d > options.association_radius_px + 2.0 * light_radii_px[l]) continue;
+    ++claimants[l];
+    if (d <= options.association_radius_px) association_[b] = light;
+  }
+  for (int& a : association_) {
+    if (a >= 0 && claimants[static_cast<size_t>(a)] > 1) a = -1;
   }
   for (int a : association_) result.associated += a >= 0;
   if (result.associated < options.min_associated) return result;

@@ -42,16 +42,15 @@ class PoseRefiner {
   void setGeometry(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera,
                    const std::vector<Eigen::Vector2d>& beacons);
   /*! Sizes the per-light scratch for up to \p max_lights lights: refine() then never allocates. */
-  void reserveLights(size_t max_lights) const {
-    best_distance_.reserve(max_lights);
-    owner_.reserve(max_lights);
-  }
+  void reserveLights(size_t max_lights) const { claimants_.reserve(max_lights); }
 
   /*! Refines \p prior (mean and covariance of the same six parameters) against the lights of
-   *  \p field (ideal pixels, \p lights in the field's order). An altimeter range is optional. */
+   *  \p field (ideal pixels, \p lights in the field's order, \p light_radii_px their blobs'
+   *  radii). An altimeter range is optional. */
   RefinementResult refine(const PoseVector& prior, const PoseMatrix& prior_covariance,
                           const NearestLightField& field, const std::vector<Eigen::Vector2d>& lights,
-                          const RangeSample* range, double altimeter_sigma_m, const Options& options) const;
+                          const std::vector<double>& light_radii_px, const RangeSample* range,
+                          double altimeter_sigma_m, const Options& options) const;
 
  private:
   /*! The runway-to-camera transform of \p pose: one per pose, not per beacon (its rotation
@@ -67,8 +66,7 @@ class PoseRefiner {
   std::vector<Eigen::Vector2d> beacons_;
   // Scratch of refine(), kept so that a frame does not allocate.
   mutable std::vector<int> association_;
-  mutable std::vector<double> best_distance_;
-  mutable std::vector<int> owner_;
+  mutable std::vector<int> claimants_;  // per light: beacons that fall on it
 };
 
 }  // namespace beacon_landing

@@ -1,0 +1,125 @@
+// PoseRefiner: the Gauss-Newton fit on the associated beacons, and the lights it must not use.
+#include <gtest/gtest.h>
+
+#include "beacon_landing/core/pose_refiner.hpp"
+#include "synthetic_scene.hpp"
+
+using namespace beacon_landing;
+
+namespace {
+
+constexpr double kLightRadiusPx = 1.5;
+
+}  // namespace
+
+/*! The test runway seen from 900 m before its far end, 16 m up, with a light at every beacon's
+ *  exact ideal projection. */
+class PoseRefinerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    truth_ << -300.0, 2.0, 16.0, degToRad(0.3), degToRad(-2.0), degToRad(1.0);
+    beacons_ = test::makeRunway().beacons;
+    for (const Eigen::Vector2d& b : beacons_) {
+      Eigen::Vector2d pixel;
+      if (project(b, &pixel)) {
+        lights_.push_back(pixel);
+        radii_.push_back(kLightRadiusPx);
+      }
+    }
+    ASSERT_GE(lights_.size(), 10u);
+  }
+
+  Eigen::Isometry3d runwayToCamera() const {
+    Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+    base.linear() = rotationFromYawPitchRoll(truth_(3), truth_(4), truth_(5));
+    base.translation() = truth_.head<3>();
+    return (base * base_to_camera_).inverse();
+  }
+
+  /*! The ideal pixel of a ground point under the truth; false when outside the image. */
+  bool project(const Eigen::Vector2d& ground, Eigen::Vector2d* pixel) const {
+    const Eigen::Vector3d pc = runwayToCamera() * Eigen::Vector3d(ground.x(), ground.y(), 0.0);
+    if (pc.z() < 1.0) return false;
+    *pixel = (camera_.K() * (pc / pc.z())).head<2>();
+    return camera_.idealIsInImage(pixel->x(), pixel->y());
+  }
+
+  /*! The ground point that the truth sees at \p pixel (ideal). */
+  Eigen::Vector2d groundAt(const Eigen::Vector2d& pixel) const {
+    const Eigen::Isometry3d camera_to_runway = runwayToCamera().inverse();
+    const Eigen::Vector3d ray = camera_to_runway.linear() * (camera_.K().inverse() * pixel.homogeneous());
+    const Eigen::Vector3d origin = camera_to_runway.translation();
+    const Eigen::Vector3d ground = origin - origin.z() / ray.z() * ray;
+    return ground.head<2>();
+  }
+
+  RefinementResult refine(const PoseVector& prior) {
+    refiner_.setGeometry(camera_, base_to_camera_, beacons_);
+    field_.build(lights_, camera_.idealBoundsMin().x(), camera_.idealBoundsMin().y(), camera_.idealBoundsSize().x(),
+                 camera_.idealBoundsSize().y(), 30.0);
+    PoseMatrix covariance = PoseMatrix::Zero();
+    // A weak prior: the fit is the lights' alone, to well below a millimetre.
+    covariance.diagonal() << 1e4, 1e4, 1e4, std::pow(degToRad(10.0), 2), std::pow(degToRad(10.0), 2),
+        std::pow(degToRad(10.0), 2);
+    return refiner_.refine(prior, covariance, field_, lights_, radii_, nullptr, 1.0, PoseRefiner::Options());
+  }
+
+  /*! A prior a few decimetres and hundredths of a degree off, within the association radius. */
+  PoseVector perturbedPrior() const {
+    PoseVector offset;
+    offset << 0.4, -0.3, 0.2, degToRad(0.02), degToRad(-0.02), degToRad(0.03);
+    return truth_ + offset;
+  }
+
+  void expectTruth(const RefinementResult& r) const {
+    ASSERT_TRUE(r.converged);
+    EXPECT_LT((r.pose.head<3>() - truth_.head<3>()).norm(), 1e-3) << r.pose.transpose();
+    EXPECT_LT((r.pose.tail<3>() - truth_.tail<3>()).cwiseAbs().maxCoeff(), 1e-6) << r.pose.transpose();
+  }
+
+  CameraModel camera_ = test::makeCamera(false);
+  Eigen::Isometry3d base_to_camera_ = test::makeBaseToCamera();
+  std::vector<Eigen::Vector2d> beacons_;
+  std::vector<Eigen::Vector2d> lights_;
+  std::vector<double> radii_;
+  PoseVector truth_;
+  PoseRefiner refiner_;
+  NearestLightField field_;
+};
+
+TEST_F(PoseRefinerTest, FitsTheExactLightsFromAPerturbedPrior) {
+  const RefinementResult r = refine(perturbedPrior());
+  EXPECT_EQ(r.associated, static_cast<int>(lights_.size()));
+  expectTruth(r);
+  EXPECT_LT(r.rms_residual_px, 1e-3);
+}
+
+// A beacon that the detector merged into its neighbour's blob has pulled the blob's centroid
+// 0.7 px its way and lies 5 px from it: beyond the 3 px association radius, within it plus the
+// blob's 3 px diameter. The blob is used by neither beacon, and the pose is the truth's.
+// Associated to the nearer beacon, the blob would shift the pose by centimetres (checked below
+// with the second beacon moved out of reach).
+TEST_F(PoseRefinerTest, LeavesOutALightThatASecondBeaconFallsOn) {
+  const Eigen::Vector2d merged_into = lights_[0];
+  const Eigen::Vector2d away(0.0, -1.0);  // up the image: the beacon further along the runway
+  beacons_.push_back(groundAt(merged_into + 5.7 * away));
+  lights_[0] = merged_into + 0.7 * away;
+  const RefinementResult r = refine(perturbedPrior());
+  EXPECT_EQ(r.associated, static_cast<int>(lights_.size()) - 1);
+  expectTruth(r);
+
+  beacons_.back() = groundAt(merged_into + 40.0 * away);  // its own blob would be far from this one
+  const RefinementResult biased = refine(perturbedPrior());
+  EXPECT_EQ(biased.associated, static_cast<int>(lights_.size()));
+  EXPECT_GT((biased.pose.head<3>() - truth_.head<3>()).norm(), 2e-2);
+}
+
+TEST_F(PoseRefinerTest, KeepsNeighboursThatHaveTheirOwnLights) {
+  const Eigen::Vector2d neighbour_pixel = lights_[0] + Eigen::Vector2d(0.0, -5.0);
+  beacons_.push_back(groundAt(neighbour_pixel));
+  lights_.push_back(neighbour_pixel);
+  radii_.push_back(kLightRadiusPx);
+  const RefinementResult r = refine(perturbedPrior());
+  EXPECT_EQ(r.associated, static_cast<int>(lights_.size()));
+  expectTruth(r);
+}
