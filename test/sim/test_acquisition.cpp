@@ -13,6 +13,7 @@
 #include "beacon_landing/params/yaml_parameter_reader.hpp"
 #include "beacon_landing/sim/closed_loop_exposure.hpp"
 #include "beacon_landing/sim/estimator_params.hpp"
+#include "frame_recorder.hpp"
 
 namespace beacon_landing {
 namespace sim {
@@ -23,14 +24,8 @@ constexpr double kConvergenceBarS = 5.0;
 constexpr double kConvergedM = 5.0;
 
 /*! Per frame after the bar: whether the estimate was TRACKING and within kConvergedM. */
-class ConvergenceRecorder : public SimulationSink {
+class ConvergenceRecorder : public test::FrameRecorder {
  public:
-  void setLoop(const ClosedLoopExposure* loop) { loop_ = loop; }
-  void onStaticTransforms(double, const std::vector<StaticTransform>&) override {}
-  void onImu(double, const ImuReading&) override {}
-  void onRange(double, const RangeReading&) override {}
-  void onMagneticField(double, const MagneticReading&) override {}
-  void onGroundTruth(double, const TrajectoryState& truth) override { truth_ = truth; }
   void onImage(double stamp, const cv::Mat&, const CameraModel&) override {
     if (stamp - SimulationRun::kEpochS < kConvergenceBarS) return;
     ++frames_;
@@ -48,8 +43,6 @@ class ConvergenceRecorder : public SimulationSink {
   double worstErrorM() const { return worst_error_m_; }
 
  private:
-  const ClosedLoopExposure* loop_ = nullptr;
-  TrajectoryState truth_;
   int frames_ = 0, not_tracking_ = 0;
   double worst_error_m_ = 0.0;
 };

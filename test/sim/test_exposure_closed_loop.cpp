@@ -16,6 +16,7 @@
 #include "beacon_landing/sim/closed_loop_exposure.hpp"
 #include "beacon_landing/sim/estimator_params.hpp"
 #include "beacon_landing/sim/mounts.hpp"
+#include "frame_recorder.hpp"
 
 namespace beacon_landing {
 namespace sim {
@@ -42,17 +43,10 @@ struct BandStats {
 
 /*! Counts, per distance band, the frames with enough visible beacons detected near their true
  *  projection. */
-class DetectabilityRecorder : public SimulationSink {
+class DetectabilityRecorder : public test::FrameRecorder {
  public:
   explicit DetectabilityRecorder(const SimulationRun& run)
       : run_(run), base_from_camera_(baseFromCameraOptical(run.scenario().camera.mount)) {}
-  void setLoop(const ClosedLoopExposure* loop) { loop_ = loop; }
-
-  void onStaticTransforms(double, const std::vector<StaticTransform>&) override {}
-  void onImu(double, const ImuReading&) override {}
-  void onRange(double, const RangeReading&) override {}
-  void onMagneticField(double, const MagneticReading&) override {}
-  void onGroundTruth(double, const TrajectoryState& truth) override { truth_ = truth; }
 
   void onImage(double, const cv::Mat&, const CameraModel& camera) override {
     const double along_track_m = -truth_.position.x();
@@ -97,8 +91,6 @@ class DetectabilityRecorder : public SimulationSink {
  private:
   const SimulationRun& run_;
   Eigen::Isometry3d base_from_camera_;
-  const ClosedLoopExposure* loop_ = nullptr;
-  TrajectoryState truth_;
   std::array<BandStats, kBands> bands_;
 };
 
