@@ -57,8 +57,8 @@ double PoseRefiner::predictedRange(const PoseVector& pose, const RangeSample& ra
 
 RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& prior_covariance,
                                      const NearestLightField& field, const std::vector<Eigen::Vector2d>& lights,
-                                     const std::vector<double>& light_radii_px, const RangeSample* range, double altimeter_sigma_m,
-                                     const Options& options) const {
+                                     const std::vector<double>& light_radii_px, const RangeSample* range,
+                                     double altimeter_sigma_m, const Options& options) const {
   RefinementResult result;
   result.pose = prior;
   result.covariance = prior_covariance;
@@ -70,8 +70,7 @@ RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& 
   // left out. Near the horizon a few tenths of a pixel are decimetres of height (a saturated
   // blob on short final swallowed the two beacons behind it and stood 0.7 px off).
   std::fill(association_.begin(), association_.end(), -1);
-  std::vector<int>& claimants = claimants_;
-  claimants.assign(lights.size(), 0);
+  claimants_.assign(lights.size(), 0);
   const Eigen::Isometry3d prior_view = runwayToCamera(prior);
   for (size_t b = 0; b < beacons_.size(); ++b) {
     Eigen::Vector2d pixel;
@@ -81,13 +80,13 @@ RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& 
     if (light < 0) continue;
     const size_t l = static_cast<size_t>(light);
     if (d > options.association_radius_px + 2.0 * light_radii_px[l]) continue;
-    ++claimants[l];
+    ++claimants_[l];
     if (d <= options.association_radius_px) association_[b] = light;
   }
   for (int& a : association_) {
-    if (a >= 0 && claimants[static_cast<size_t>(a)] > 1) a = -1;
+    if (a >= 0 && claimants_[static_cast<size_t>(a)] > 1) a = -1;
+    result.associated += a >= 0;
   }
-  for (int a : association_) result.associated += a >= 0;
   if (result.associated < options.min_associated) return result;
 
   const PoseMatrix prior_information = prior_covariance.inverse();

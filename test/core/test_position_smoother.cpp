@@ -18,6 +18,11 @@ constexpr double kFrameS = 0.04;
 
 Eigen::Vector3d truthAt(double t) { return Eigen::Vector3d(-1000.0, 0.0, 52.0) + kVelocity * t; }
 
+/*! A fix at \p t with independent Gaussian errors of \p sigma per axis. */
+Eigen::Vector3d noisyFix(double t, double sigma, FastRandom* random) {
+  return truthAt(t) + sigma * Eigen::Vector3d(random->gaussian(), random->gaussian(), random->gaussian());
+}
+
 TEST(PositionSmoother, AveragesNoisyFixesAndFollowsTheMotion) {
   PositionSmootherOptions options;
   options.diffusion_m2ps = 0.05;
@@ -29,7 +34,7 @@ TEST(PositionSmoother, AveragesNoisyFixesAndFollowsTheMotion) {
   int counted = 0;
   for (int k = 0; k < 500; ++k) {
     const double t = k * kFrameS;
-    const Eigen::Vector3d fix = truthAt(t) + sigma * Eigen::Vector3d(random.gaussian(), random.gaussian(), random.gaussian());
+    const Eigen::Vector3d fix = noisyFix(t, sigma, &random);
     smoother.update(t, kVelocity, kNoVelocityError, fix, fix_covariance);
     if (k < 100) continue;
     sum_sq_fix += (fix - truthAt(t)).squaredNorm();
@@ -56,7 +61,7 @@ TEST(PositionSmoother, TakesItsVelocityFromTheFixesNotFromABiasedCloud) {
   int counted = 0;
   for (int k = 0; k < 250; ++k) {
     const double t = k * kFrameS;
-    const Eigen::Vector3d fix = truthAt(t) + sigma * Eigen::Vector3d(random.gaussian(), random.gaussian(), random.gaussian());
+    const Eigen::Vector3d fix = noisyFix(t, sigma, &random);
     smoother.update(t, biased_velocity, cloud_velocity_covariance, fix, fix_covariance);
     if (t < 3.0) continue;
     along_error_sum += smoother.position().x() - truthAt(t).x();
