@@ -120,6 +120,13 @@ filter:
                             # 0.2 converged seconds sooner from 1000 m but let roll, which the
                             # lights tell least far out, wander 1.3 deg; 0.15 also put 8-13 % of
                             # the 500 m band's heights beyond 3 sigma.
+  refine_min_relative_amplitude: 0.2  # default 0.2. The refinement leaves out a light fainter than
+                            # this fraction of the median amplitude (peak above the local mean) of
+                            # the lights associated to beacons. Close in the ground's texture gives
+                            # faint lights, one of which may lie near a dead beacon's projection or
+                            # near a beacon projected a few pixels off: on the simulated approaches
+                            # beacons' lights stood at least 0.29 of that median, texture at most
+                            # 0.11. 0 uses every light.
   refine_prior_inflation: 16.0   # default 16. Scale of the particle covariance used as its prior
                             # (16: its sigmas doubled twice). Right after acquisition the cloud
                             # lags along the runway while its spread has already shrunk; at 4 it

@@ -176,8 +176,7 @@ class LandingEstimator::Impl {
   void reserveForLights() {
     const size_t max_lights = static_cast<size_t>(config_.detector.max_detections);
     detections_.reserve(max_lights);
-    ideal_lights_.reserve(max_lights);
-    ideal_light_radii_px_.reserve(max_lights);
+    lights_.reserve(max_lights);
     light_field_.reserve(max_lights);
     refiner_.reserveLights(max_lights);
     integrity_.reserveLights(max_lights);
@@ -227,13 +226,10 @@ class LandingEstimator::Impl {
 
     // Detection, in ideal pixels, and the nearest-light field over the ideal image.
     detector_.detect(image, &detections_);
-    ideal_lights_.clear();
-    ideal_light_radii_px_.clear();
-    for (const Detection& d : detections_) {
-      ideal_lights_.push_back(camera_.pixelToIdeal({d.u, d.v}));
-      ideal_light_radii_px_.push_back(std::sqrt(d.area_px / kPi));  // raw pixels: near enough
-    }
-    light_field_.build(ideal_lights_, camera_.idealBoundsMin().x(), camera_.idealBoundsMin().y(),
+    lights_.clear();
+    for (const Detection& d : detections_)  // blob radii in raw pixels: near enough
+      lights_.add(camera_.pixelToIdeal({d.u, d.v}), std::sqrt(d.area_px / kPi), d.amplitude);
+    light_field_.build(lights_.ideal, camera_.idealBoundsMin().x(), camera_.idealBoundsMin().y(),
                  camera_.idealBoundsSize().x(), camera_.idealBoundsSize().y(), config_.filter.max_distance_px);
 
     const bool coasting = state_ == EstimatorState::kLost || imu_timed_out;
@@ -290,7 +286,7 @@ class LandingEstimator::Impl {
    *  imply, within a few sigmas of the cloud (see pose_hypotheses.hpp). */
   void proposeFromLights(const YawPitchRoll& attitude, const LikelihoodParameters& lp) {
     const FilterConfig& f = config_.filter;
-    if (static_cast<int>(ideal_lights_.size()) < f.min_matched_beacons || !(f.hypothesis_ratio > 0.0)) return;
+    if (static_cast<int>(lights_.size()) < f.min_matched_beacons || !(f.hypothesis_ratio > 0.0)) return;
     const CloudMoments cloud = particles_.moments();
     const Eigen::Matrix4d& c = cloud.pose_covariance;
     HypothesisGate gate;
@@ -299,7 +295,7 @@ class LandingEstimator::Impl {
     gate.radius_xy_m = 3.0 * std::sqrt(c(0, 0) + c(1, 1)) + 20.0;
     gate.radius_z_m = 3.0 * std::sqrt(c(2, 2)) + 5.0;
     gate.radius_yaw_rad = 3.0 * std::sqrt(c(3, 3)) + degToRad(2.0);
-    hypotheses_.generate(ideal_lights_, attitude.roll + cloud.attitude_offset.x(),
+    hypotheses_.generate(lights_.ideal, attitude.roll + cloud.attitude_offset.x(),
                          attitude.pitch + cloud.attitude_offset.y(), gate, beacons_, light_field_, lp,
                          &hypothesis_list_);
     // Only hypotheses that explain the frame as well as a usable estimate would may seed
@@ -361,7 +357,8 @@ class LandingEstimator::Impl {
     options.association_radius_px = f.match_radius_px;
     options.centroid_sigma_px = f.centroid_sigma_px;
     options.min_associated = f.min_matched_beacons;
-    refinement_ = refiner_.refine(prior, covariance, light_field_, ideal_lights_, ideal_light_radii_px_,
+    options.min_relative_amplitude = f.refine_min_relative_amplitude;
+    refinement_ = refiner_.refine(prior, covariance, light_field_, lights_,
                                   fresh_range ? &range_ : nullptr, f.altimeter_sigma_m, options);
   }
 
@@ -537,7 +534,7 @@ class LandingEstimator::Impl {
     const bool tracking = state_ == EstimatorState::kTracking;
     r->integrity = integrity_.evaluate(tracking, tracking ? r->stamp - tracking_since_ : 0.0, runway_to_base,
                                        r->pose.covariance.topLeftCorner<3, 3>(), camera_, base_to_camera_,
-                                       config_.runway.beacons, ideal_lights_, config_.filter.match_radius_px);
+                                       config_.runway.beacons, lights_.ideal, config_.filter.match_radius_px);
     if (r->integrity.integrity_ok && alias_.not_ruled_out) {
       r->integrity.integrity_ok = false;
       r->integrity.verdict = IntegrityVerdict::kAliasNotRuledOut;
@@ -576,8 +573,7 @@ class LandingEstimator::Impl {
   ImuBuffer imu_;
 
   std::vector<Detection> detections_;
-  std::vector<Eigen::Vector2d> ideal_lights_;
-  std::vector<double> ideal_light_radii_px_;  // of each light's blob (half-maximum region)
+  FrameLights lights_;  // the detections in ideal pixels, with their blobs' sizes and amplitudes
   PoseHypothesisGenerator hypotheses_{kHypothesisLights, kHypothesisCount};
   std::vector<PoseHypothesis> hypothesis_list_;
   PoseRefiner refiner_;

@@ -1,7 +1,9 @@
 #include "beacon_landing/core/pose_refiner.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 #include "beacon_landing/core/geometry.hpp"
 
@@ -35,6 +37,45 @@ void PoseRefiner::setGeometry(const CameraModel& camera, const Eigen::Isometry3d
   base_to_camera_ = base_to_camera;
   beacons_ = beacons;
   association_.assign(beacons.size(), -1);
+  associated_amplitudes_.reserve(beacons.size());
+}
+
+void PoseRefiner::associate(const Eigen::Isometry3d& prior_view, const NearestLightField& field,
+                            const FrameLights& lights, const Options& options) const {
+  // Each beacon takes its nearest light within the association radius. A light that a second
+  // beacon also falls on (within the radius plus the light's blob diameter: two blobs closer
+  // than that merge) may hold both, its centroid drawn towards the one it is not: it is left
+  // out. Near the horizon a few tenths of a pixel are decimetres of height (a saturated blob on
+  // short final swallowed the two beacons behind it and stood 0.7 px off).
+  std::fill(association_.begin(), association_.end(), -1);
+  claimants_.assign(lights.size(), 0);
+  for (size_t b = 0; b < beacons_.size(); ++b) {
+    Eigen::Vector2d pixel;
+    if (!project(prior_view, beacons_[b], &pixel) || !camera_->idealIsInImage(pixel.x(), pixel.y())) continue;
+    int light = -1;
+    const double d = field.nearest(pixel.x(), pixel.y(), &light);
+    if (light < 0) continue;
+    const size_t l = static_cast<size_t>(light);
+    if (d > options.association_radius_px + 2.0 * lights.radius_px[l]) continue;
+    ++claimants_[l];
+    if (d <= options.association_radius_px) association_[b] = light;
+  }
+  associated_amplitudes_.clear();
+  for (int& a : association_) {
+    if (a >= 0 && claimants_[static_cast<size_t>(a)] > 1) a = -1;
+    if (a >= 0) associated_amplitudes_.push_back(lights.amplitude[static_cast<size_t>(a)]);
+  }
+  if (associated_amplitudes_.empty()) return;
+  // Close in, the ground's texture resolves into faint local maxima, and one may lie within the
+  // radius of a dead beacon or of a beacon the estimate projects a few pixels off: taken for the
+  // beacon it cost up to 3.7 m and 0.9 deg of roll on short final (a speck a twentieth of the
+  // beacons' amplitude at a dead beacon). The beacons' own lights stood at least 0.29 of the
+  // median amplitude of the associated lights on the simulated approaches, texture at most 0.11.
+  const auto middle = associated_amplitudes_.begin() + static_cast<std::ptrdiff_t>(associated_amplitudes_.size() / 2);
+  std::nth_element(associated_amplitudes_.begin(), middle, associated_amplitudes_.end());
+  const double floor = options.min_relative_amplitude * *middle;
+  for (int& a : association_)
+    if (a >= 0 && lights.amplitude[static_cast<size_t>(a)] < floor) a = -1;
 }
 
 Eigen::Isometry3d PoseRefiner::runwayToCamera(const PoseVector& pose) const {
@@ -56,37 +97,16 @@ double PoseRefiner::predictedRange(const PoseVector& pose, const RangeSample& ra
 }
 
 RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& prior_covariance,
-                                     const NearestLightField& field, const std::vector<Eigen::Vector2d>& lights,
-                                     const std::vector<double>& light_radii_px, const RangeSample* range,
+                                     const NearestLightField& field, const FrameLights& lights, const RangeSample* range,
                                      double altimeter_sigma_m, const Options& options) const {
   RefinementResult result;
   result.pose = prior;
   result.covariance = prior_covariance;
   if (camera_ == nullptr) return result;
 
-  // Associate each beacon to its nearest light within the association radius. A light that a
-  // second beacon also falls on (within the radius plus the light's blob diameter: two blobs
-  // closer than that merge) may hold both, its centroid drawn towards the one it is not: it is
-  // left out. Near the horizon a few tenths of a pixel are decimetres of height (a saturated
-  // blob on short final swallowed the two beacons behind it and stood 0.7 px off).
-  std::fill(association_.begin(), association_.end(), -1);
-  claimants_.assign(lights.size(), 0);
   const Eigen::Isometry3d prior_view = runwayToCamera(prior);
-  for (size_t b = 0; b < beacons_.size(); ++b) {
-    Eigen::Vector2d pixel;
-    if (!project(prior_view, beacons_[b], &pixel) || !camera_->idealIsInImage(pixel.x(), pixel.y())) continue;
-    int light = -1;
-    const double d = field.nearest(pixel.x(), pixel.y(), &light);
-    if (light < 0) continue;
-    const size_t l = static_cast<size_t>(light);
-    if (d > options.association_radius_px + 2.0 * light_radii_px[l]) continue;
-    ++claimants_[l];
-    if (d <= options.association_radius_px) association_[b] = light;
-  }
-  for (int& a : association_) {
-    if (a >= 0 && claimants_[static_cast<size_t>(a)] > 1) a = -1;
-    result.associated += a >= 0;
-  }
+  associate(prior_view, field, lights, options);
+  for (const int a : association_) result.associated += a >= 0;
   if (result.associated < options.min_associated) return result;
 
   const PoseMatrix prior_information = prior_covariance.inverse();
@@ -114,7 +134,7 @@ RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& 
       if (association_[b] < 0) continue;
       Eigen::Vector2d pixel;
       if (!project(view, beacons_[b], &pixel)) continue;
-      const Eigen::Vector2d r = pixel - lights[static_cast<size_t>(association_[b])];
+      const Eigen::Vector2d r = pixel - lights.ideal[static_cast<size_t>(association_[b])];
       Eigen::Matrix<double, 2, 6> j;
       for (int k = 0; k < 6; ++k) {
         Eigen::Vector2d p_plus, p_minus;

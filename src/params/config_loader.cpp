@@ -151,6 +151,7 @@ void loadFilter(KeyLoader& keys, FilterConfig* c) {
   keys.number("filter/attitude_offset_time_constant_s", &c->attitude_offset_time_constant_s);
   keys.number("filter/centroid_sigma_px", &c->centroid_sigma_px);
   keys.number("filter/refine_prior_inflation", &c->refine_prior_inflation);
+  keys.number("filter/refine_min_relative_amplitude", &c->refine_min_relative_amplitude);
   keys.flag("filter/smooth_position", &c->smooth_position);
   keys.number("filter/smoother_acceleration_noise_m2ps3", &c->smoother_acceleration_noise_m2ps3);
   keys.number("filter/smoother_diffusion_m2ps", &c->smoother_diffusion_m2ps);

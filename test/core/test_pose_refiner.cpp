@@ -9,6 +9,7 @@ using namespace beacon_landing;
 namespace {
 
 constexpr double kLightRadiusPx = 1.5;
+constexpr double kBeaconAmplitude = 0.8;  // saturated, on a dark background
 
 }  // namespace
 
@@ -22,8 +23,7 @@ class PoseRefinerTest : public ::testing::Test {
     for (const Eigen::Vector2d& b : beacons_) {
       Eigen::Vector2d pixel;
       if (project(b, &pixel)) {
-        lights_.push_back(pixel);
-        radii_.push_back(kLightRadiusPx);
+        lights_.add(pixel, kLightRadiusPx, kBeaconAmplitude);
       }
     }
     ASSERT_GE(lights_.size(), 10u);
@@ -53,15 +53,15 @@ class PoseRefinerTest : public ::testing::Test {
     return ground.head<2>();
   }
 
-  RefinementResult refine(const PoseVector& prior) {
+  RefinementResult refine(const PoseVector& prior, const PoseRefiner::Options& options = PoseRefiner::Options()) {
     refiner_.setGeometry(camera_, base_to_camera_, beacons_);
-    field_.build(lights_, camera_.idealBoundsMin().x(), camera_.idealBoundsMin().y(), camera_.idealBoundsSize().x(),
+    field_.build(lights_.ideal, camera_.idealBoundsMin().x(), camera_.idealBoundsMin().y(), camera_.idealBoundsSize().x(),
                  camera_.idealBoundsSize().y(), 30.0);
     PoseMatrix covariance = PoseMatrix::Zero();
     // A weak prior: the fit is the lights' alone, to well below a millimetre.
     covariance.diagonal() << 1e4, 1e4, 1e4, std::pow(degToRad(10.0), 2), std::pow(degToRad(10.0), 2),
         std::pow(degToRad(10.0), 2);
-    return refiner_.refine(prior, covariance, field_, lights_, radii_, nullptr, 1.0, PoseRefiner::Options());
+    return refiner_.refine(prior, covariance, field_, lights_, nullptr, 1.0, options);
   }
 
   /*! A prior a few decimetres and hundredths of a degree off, within the association radius. */
@@ -80,8 +80,7 @@ class PoseRefinerTest : public ::testing::Test {
   CameraModel camera_ = test::makeCamera(false);
   Eigen::Isometry3d base_to_camera_ = test::makeBaseToCamera();
   std::vector<Eigen::Vector2d> beacons_;
-  std::vector<Eigen::Vector2d> lights_;
-  std::vector<double> radii_;
+  FrameLights lights_;
   PoseVector truth_;
   PoseRefiner refiner_;
   NearestLightField field_;
@@ -100,10 +99,10 @@ TEST_F(PoseRefinerTest, FitsTheExactLightsFromAPerturbedPrior) {
 // Associated to the nearer beacon, the blob would shift the pose by centimetres (checked below
 // with the second beacon moved out of reach).
 TEST_F(PoseRefinerTest, LeavesOutALightThatASecondBeaconFallsOn) {
-  const Eigen::Vector2d merged_into = lights_[0];
+  const Eigen::Vector2d merged_into = lights_.ideal[0];
   const Eigen::Vector2d away(0.0, -1.0);  // up the image: the beacon further along the runway
   beacons_.push_back(groundAt(merged_into + 5.7 * away));
-  lights_[0] = merged_into + 0.7 * away;
+  lights_.ideal[0] = merged_into + 0.7 * away;
   const RefinementResult r = refine(perturbedPrior());
   EXPECT_EQ(r.associated, static_cast<int>(lights_.size()) - 1);
   expectTruth(r);
@@ -115,11 +114,29 @@ TEST_F(PoseRefinerTest, LeavesOutALightThatASecondBeaconFallsOn) {
 }
 
 TEST_F(PoseRefinerTest, KeepsNeighboursThatHaveTheirOwnLights) {
-  const Eigen::Vector2d neighbour_pixel = lights_[0] + Eigen::Vector2d(0.0, -5.0);
+  const Eigen::Vector2d neighbour_pixel = lights_.ideal[0] + Eigen::Vector2d(0.0, -5.0);
   beacons_.push_back(groundAt(neighbour_pixel));
-  lights_.push_back(neighbour_pixel);
-  radii_.push_back(kLightRadiusPx);
+  lights_.add(neighbour_pixel, kLightRadiusPx, kBeaconAmplitude);
   const RefinementResult r = refine(perturbedPrior());
   EXPECT_EQ(r.associated, static_cast<int>(lights_.size()));
   expectTruth(r);
+}
+
+// A dead beacon with a faint speck of ground texture 1.5 px from its projection: within the
+// association radius, a twentieth of the beacons' amplitude. The speck is not taken for the
+// beacon and the pose is the truth's; taken (the floor set to 0), it pulls the pose off.
+TEST_F(PoseRefinerTest, LeavesOutAFaintLightNearADeadBeacon) {
+  Eigen::Vector2d dead_pixel;
+  beacons_.push_back(Eigen::Vector2d(beacons_[0].x() + 50.0, beacons_[0].y()));
+  ASSERT_TRUE(project(beacons_.back(), &dead_pixel));
+  lights_.add(dead_pixel + Eigen::Vector2d(1.2, -0.9), 1.0, kBeaconAmplitude / 20.0);
+  const RefinementResult r = refine(perturbedPrior());
+  EXPECT_EQ(r.associated, static_cast<int>(lights_.size()) - 1);
+  expectTruth(r);
+
+  PoseRefiner::Options every_light;
+  every_light.min_relative_amplitude = 0.0;
+  const RefinementResult fooled = refine(perturbedPrior(), every_light);
+  EXPECT_EQ(fooled.associated, static_cast<int>(lights_.size()));
+  EXPECT_GT((fooled.pose.head<3>() - truth_.head<3>()).norm(), 1e-2);
 }

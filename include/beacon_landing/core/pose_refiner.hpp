@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "beacon_landing/core/camera_model.hpp"
+#include "beacon_landing/core/frame_lights.hpp"
 #include "beacon_landing/core/nearest_light_field.hpp"
 #include "beacon_landing/core/sensor_samples.hpp"
 
@@ -35,6 +36,9 @@ class PoseRefiner {
     double association_radius_px = 3.0;
     double huber_px = 1.0;             // residuals beyond this are down-weighted
     double centroid_sigma_px = 0.3;    // detector centroid noise, for the covariance
+    /*! A light fainter than this fraction of the median amplitude of the associated lights is
+     *  not a beacon's (filter/refine_min_relative_amplitude). */
+    double min_relative_amplitude = 0.2;
     int min_associated = 4;
     int iterations = 5;
   };
@@ -45,14 +49,15 @@ class PoseRefiner {
   void reserveLights(size_t max_lights) const { claimants_.reserve(max_lights); }
 
   /*! Refines \p prior (mean and covariance of the same six parameters) against the lights of
-   *  \p field (ideal pixels, \p lights in the field's order, \p light_radii_px their blobs'
-   *  radii). An altimeter range is optional. */
+   *  \p field (ideal pixels; \p lights in the field's order). An altimeter range is optional. */
   RefinementResult refine(const PoseVector& prior, const PoseMatrix& prior_covariance,
-                          const NearestLightField& field, const std::vector<Eigen::Vector2d>& lights,
-                          const std::vector<double>& light_radii_px, const RangeSample* range,
+                          const NearestLightField& field, const FrameLights& lights, const RangeSample* range,
                           double altimeter_sigma_m, const Options& options) const;
 
  private:
+  /*! Each beacon's light under \p prior_view, or -1: the association rules of refine(). */
+  void associate(const Eigen::Isometry3d& prior_view, const NearestLightField& field, const FrameLights& lights,
+                 const Options& options) const;
   /*! The runway-to-camera transform of \p pose: one per pose, not per beacon (its rotation
    *  takes three sines and cosines). */
   Eigen::Isometry3d runwayToCamera(const PoseVector& pose) const;
@@ -67,6 +72,7 @@ class PoseRefiner {
   // Scratch of refine(), kept so that a frame does not allocate.
   mutable std::vector<int> association_;
   mutable std::vector<int> claimants_;  // per light: beacons that fall on it
+  mutable std::vector<double> associated_amplitudes_;
 };
 
 }  // namespace beacon_landing
