@@ -14,7 +14,8 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_alias_monitor.cpp
     test/core/test_position_smoother.cpp
     test/core/test_pose_refiner.cpp
-    test/core/test_prior_track.cpp)
+    test/core/test_prior_track.cpp
+    test/core/test_imu_buffer.cpp)
   target_compile_options(test_core PRIVATE ${BEACON_LANDING_WARNINGS})
   target_link_libraries(test_core beacon_landing_core gtest_main ${OpenCV_LIBS})
   # Issue 5: zero heap allocations per frame in steady tracking, counted by the benchmark's

@@ -142,6 +142,12 @@ filter:
                             # may take up (gusts, flare, braking); larger follows faster, averages
                             # less. 1 held the 100 m band's RMS at 5 cm (3.7 at 3), 10 held the
                             # 500 m band's worst at 0.54 m (0.48 at 3) on four bags.
+  smoother_measured_acceleration_noise_m2ps3: 0.1  # default 0.1 (m/s^2)^2/Hz. The same when the IMU
+                            # gives its acceleration (linear_acceleration_covariance[0] != -1): the
+                            # prediction integrates it, rotated by the fix's attitude, and this only
+                            # covers its error (bias, gravity tilted in by the attitude's error).
+                            # On 10 seeds of five scenarios (accelerometer bias 0.1 m/s^2): 0.1 held
+                            # the worst 10 m band at 0.093 m, 0.3 at 0.101, 1.0 at 0.109.
   smoother_diffusion_m2ps: 0.05  # default 0.05 m^2/s. Random walk of its position on top.
 
 # --- Integrity (~status integrity_* fields; see README "Integrity") ----------------------------

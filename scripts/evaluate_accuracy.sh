@@ -13,8 +13,10 @@
 # worst max |yaw| error, the worst convergence time (from the beacons becoming detectable) and the
 # minimum per-axis 3-sigma fraction, with the targets of issue 4 beside and failures marked.
 #
-# Defaults: 10 seeds (1..10) of "default crosswind clutter dead_beacons yaw_bias distorted", 2 runs
-# at once.
+# Defaults: 10 seeds (1..10) of "default crosswind clutter dead_beacon yaw_bias distorted" (issue 4's
+# six: a crosswind crab, static hot spots, a dead beacon, a yaw bias, a distorted camera), 2 runs
+# at once. dead_beacons (several dead: two chosen and a quarter of the rest) is the harsher case,
+# run with --scenarios.
 # --quick: ci_short with 3 seeds (what the CI test test_accuracy_quick runs, with --check loose).
 # --check: exit 1 when the table misses the named targets (issue4: the issue's bars; loose: the
 #          regression bars of accuracy_table.py); default none: print only (exit 1 only when a
@@ -29,7 +31,7 @@ package_dir=$(dirname "$script_dir")
 
 seeds=10
 first_seed=1
-scenarios="default crosswind clutter dead_beacons yaw_bias distorted"
+scenarios="default crosswind clutter dead_beacon yaw_bias distorted"
 jobs=2
 out=""
 bin_dir="${LANDING_BIN_DIR:-}"

@@ -112,6 +112,7 @@ imu:
   gyro_noise_radps: 0.002        # white noise on the rates
   gyro_bias_radps: 0.001         # sigma of the constant gyro bias, drawn per seed
   accel_noise_mps2: 0.05         # white noise on the specific force
+  accel_bias_mps2: 0.1           # sigma of the constant accelerometer bias, drawn per seed
 
 altimeter:
   rate_hz: 20

@@ -105,6 +105,7 @@ bool EstimatorConfig::validate(std::string* error) const {
   c.positive("filter/centroid_sigma_px", filter.centroid_sigma_px);
   c.positive("filter/smoother_acceleration_noise_m2ps3", filter.smoother_acceleration_noise_m2ps3);
   c.positive("filter/smoother_diffusion_m2ps", filter.smoother_diffusion_m2ps);
+  c.positive("filter/smoother_measured_acceleration_noise_m2ps3", filter.smoother_measured_acceleration_noise_m2ps3);
   c.inRange("filter/refine_prior_inflation", filter.refine_prior_inflation, 1.0, 1000.0);
   c.inRange("filter/refine_min_relative_amplitude", filter.refine_min_relative_amplitude, 0.0, 1.0);
   c.inRange("filter/imu_max_extrapolation_s", filter.imu_max_extrapolation_s, 0.0, 1.0);

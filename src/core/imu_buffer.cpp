@@ -52,4 +52,20 @@ bool ImuBuffer::attitudeAt(double stamp, double max_extrapolation_s, ImuSample* 
   return true;
 }
 
+bool ImuBuffer::meanSpecificForce(double from, double to, Eigen::Vector3d* mean_base) const {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (size_t i = count_; i-- > 0;) {  // newest first: the interval is at the end of the ring
+    const ImuSample& s = at(i);
+    if (s.stamp <= from) break;
+    if (s.stamp > to) continue;
+    if (!s.has_specific_force) return false;
+    sum += s.specific_force_base;
+    ++n;
+  }
+  if (n == 0) return false;
+  *mean_base = sum / n;
+  return true;
+}
+
 }  // namespace beacon_landing

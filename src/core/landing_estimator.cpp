@@ -388,6 +388,7 @@ class LandingEstimator::Impl {
     PositionSmootherOptions options;
     options.acceleration_noise_m2ps3 = f.smoother_acceleration_noise_m2ps3;
     options.diffusion_m2ps = f.smoother_diffusion_m2ps;
+    options.measured_acceleration_noise_m2ps3 = f.smoother_measured_acceleration_noise_m2ps3;
     return options;
   }
 
@@ -398,8 +399,19 @@ class LandingEstimator::Impl {
       smoother_.reset();
       return;
     }
-    smoother_.update(stamp, moments_.velocity, moments_.velocity_covariance, refinement_.pose.head<3>(),
-                     refinement_.covariance.topLeftCorner<3, 3>());
+    // The accelerometer's mean since the last smoothed frame, turned into the runway frame with
+    // the fix's attitude (the IMU's heading may be degrees off; the fix's is not). A specific
+    // force far from 1 g is no aircraft on approach or rollout (an IMU that fills zeros for an
+    // acceleration it does not have; a hard touchdown's spike): that frame goes unaided.
+    Eigen::Vector3d specific_force_base;
+    const bool measured = smoother_.active() &&
+                          imu_.meanSpecificForce(smoother_.stamp(), stamp, &specific_force_base) &&
+                          std::abs(specific_force_base.norm() / kStandardGravity - 1.0) < 0.5;
+    const PoseVector& p = refinement_.pose;  // x y z yaw pitch roll
+    const Eigen::Vector3d acceleration =
+        rotationFromYawPitchRoll(p(3), p(4), p(5)) * specific_force_base - Eigen::Vector3d(0.0, 0.0, kStandardGravity);
+    smoother_.update(stamp, moments_.velocity, moments_.velocity_covariance, p.head<3>(),
+                     refinement_.covariance.topLeftCorner<3, 3>(), measured ? &acceleration : nullptr);
   }
 
   bool isUsable(const BeaconMatch& m) const {

@@ -19,19 +19,26 @@ void PositionSmoother::restart(double stamp, const Eigen::Vector3d& velocity, co
 }
 
 void PositionSmoother::update(double stamp, const Eigen::Vector3d& velocity, const Eigen::Matrix3d& velocity_covariance,
-                              const Eigen::Vector3d& fix, const Eigen::Matrix3d& fix_covariance) {
+                              const Eigen::Vector3d& fix, const Eigen::Matrix3d& fix_covariance,
+                              const Eigen::Vector3d* acceleration) {
   const double dt = stamp - stamp_;
   if (!active_ || !(dt > 0.0) || dt > options_.max_gap_s || !fix.allFinite() || !fix_covariance.allFinite()) {
     restart(stamp, velocity, velocity_covariance, fix, fix_covariance);
     return;
   }
   stamp_ = stamp;
-  // x' = F x with F = [I dt*I; 0 I]; the white acceleration's Q = q [dt^3/3 dt^2/2; dt^2/2 dt].
+  // x' = F x + G a with F = [I dt*I; 0 I], G = [dt^2/2 I; dt I]; the white acceleration's
+  // Q = q [dt^3/3 dt^2/2; dt^2/2 dt].
+  const bool measured = acceleration != nullptr && acceleration->allFinite();
   state_.head<3>() += dt * state_.tail<3>();
+  if (measured) {
+    state_.head<3>() += 0.5 * dt * dt * *acceleration;
+    state_.tail<3>() += dt * *acceleration;
+  }
   Matrix6d f = Matrix6d::Identity();
   f.topRightCorner<3, 3>() = dt * Eigen::Matrix3d::Identity();
   covariance_ = f * covariance_ * f.transpose();
-  const double q = options_.acceleration_noise_m2ps3;
+  const double q = measured ? options_.measured_acceleration_noise_m2ps3 : options_.acceleration_noise_m2ps3;
   covariance_.topLeftCorner<3, 3>().diagonal().array() += q * dt * dt * dt / 3.0 + options_.diffusion_m2ps * dt;
   covariance_.topRightCorner<3, 3>().diagonal().array() += q * dt * dt / 2.0;
   covariance_.bottomLeftCorner<3, 3>().diagonal().array() += q * dt * dt / 2.0;

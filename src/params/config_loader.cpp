@@ -155,6 +155,7 @@ void loadFilter(KeyLoader& keys, FilterConfig* c) {
   keys.flag("filter/smooth_position", &c->smooth_position);
   keys.number("filter/smoother_acceleration_noise_m2ps3", &c->smoother_acceleration_noise_m2ps3);
   keys.number("filter/smoother_diffusion_m2ps", &c->smoother_diffusion_m2ps);
+  keys.number("filter/smoother_measured_acceleration_noise_m2ps3", &c->smoother_measured_acceleration_noise_m2ps3);
   keys.number("filter/imu_max_extrapolation_s", &c->imu_max_extrapolation_s);
 }
 

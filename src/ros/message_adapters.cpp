@@ -99,6 +99,9 @@ AdapterVerdict imuToSample(const sensor_msgs::Imu& msg, const Eigen::Quaterniond
   if (roll_variance > 0.0 || pitch_variance > 0.0) {
     converted.roll_pitch_variance = 0.5 * (roll_variance + pitch_variance);
   }
+  // -1 in the first element: the IMU gives no acceleration (REP 145).
+  converted.has_specific_force = msg.linear_acceleration_covariance[0] != -1.0;
+  converted.specific_force_base = base_to_imu * toEigen(msg.linear_acceleration);
   const Eigen::Matrix3d rotation = base_to_imu.toRotationMatrix();
   *angular_velocity_covariance = rotation * toMatrix3(msg.angular_velocity_covariance) * rotation.transpose();
   *sample = converted;

@@ -10,6 +10,8 @@ ImuSample toImuSample(double stamp, const ImuReading& reading, const Eigen::Quat
   sample.stamp = stamp;
   sample.orientation_enu_base = (reading.orientation_enu * base_from_imu.inverse()).normalized();
   sample.angular_velocity_base = base_from_imu * reading.angular_velocity;
+  sample.has_specific_force = true;
+  sample.specific_force_base = base_from_imu * reading.linear_acceleration;
   if (reading.orientation_variance.x() > 0.0 || reading.orientation_variance.y() > 0.0) {
     sample.roll_pitch_variance = 0.5 * (reading.orientation_variance.x() + reading.orientation_variance.y());
   }

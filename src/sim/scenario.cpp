@@ -337,6 +337,7 @@ void readImu(Section s, ImuConfig* c) {
   s.number("gyro_noise_radps", &c->gyro_noise_radps, nonNegative());
   s.number("gyro_bias_radps", &c->gyro_bias_radps, nonNegative());
   s.number("accel_noise_mps2", &c->accel_noise_mps2, nonNegative());
+  s.number("accel_bias_mps2", &c->accel_bias_mps2, nonNegative());
   s.finish();
 }
 

@@ -31,6 +31,9 @@ ImuSimulator::ImuSimulator(const ImuConfig& config, const SiteConfig& site, std:
   const double tilt_sigma = degToRad(config_.roll_pitch_error_deg);
   tilt_error_rad_ = Eigen::Vector3d(tilt_sigma * random_.gaussian(), tilt_sigma * random_.gaussian(), 0.0);
   gyro_bias_ = gaussianVector(&random_, config_.gyro_bias_radps);
+  // A generator of its own: the other readings' draws stay those of the same seed before.
+  FastRandom bias_random(seed * 0x9E3779B97F4A7C15ull + 202);
+  accel_bias_ = gaussianVector(&bias_random, config_.accel_bias_mps2);
 }
 
 ImuReading ImuSimulator::read(const TrajectoryState& state) {
@@ -45,7 +48,7 @@ ImuReading ImuSimulator::read(const TrajectoryState& state) {
   reading.angular_velocity = base_from_imu_.linear().transpose() * state.angular_velocity_base + gyro_bias_ +
                              gaussianVector(&random_, config_.gyro_noise_radps);
   const Eigen::Vector3d specific_force_runway = state.acceleration + Eigen::Vector3d(0.0, 0.0, kGravity);
-  reading.linear_acceleration = runway_from_imu.transpose() * specific_force_runway +
+  reading.linear_acceleration = runway_from_imu.transpose() * specific_force_runway + accel_bias_ +
                                 gaussianVector(&random_, config_.accel_noise_mps2);
   const double tilt_variance = std::pow(degToRad(config_.roll_pitch_error_deg), 2) +
                                std::pow(degToRad(config_.orientation_noise_deg), 2);
@@ -54,7 +57,7 @@ ImuReading ImuSimulator::read(const TrajectoryState& state) {
   reading.orientation_variance = Eigen::Vector3d(tilt_variance, tilt_variance, yaw_sigma * yaw_sigma);
   reading.angular_velocity_variance =
       std::pow(config_.gyro_noise_radps, 2) + std::pow(config_.gyro_bias_radps, 2);
-  reading.linear_acceleration_variance = std::pow(config_.accel_noise_mps2, 2);
+  reading.linear_acceleration_variance = std::pow(config_.accel_noise_mps2, 2) + std::pow(config_.accel_bias_mps2, 2);
   return reading;
 }
 

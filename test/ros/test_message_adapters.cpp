@@ -199,6 +199,24 @@ TEST(ImuAdapter, RotatesTheImuMountingIntoTheBaseFrame) {
   EXPECT_DOUBLE_EQ(sample.stamp, 5.0);
 }
 
+// The specific force turns with the mounting like the rates; covariance[0] == -1 (REP 145: no
+// acceleration) leaves the sample without one, and the estimator's smoother without the aid.
+TEST(ImuAdapter, CarriesTheSpecificForceUnlessTheImuHasNone) {
+  const Eigen::Quaterniond base_to_imu(Eigen::AngleAxisd(degToRad(90), Eigen::Vector3d::UnitZ()));
+  sensor_msgs::Imu imu = makeImu();
+  imu.linear_acceleration.x = 1.5;  // along the IMU's x, the base's y
+  imu.linear_acceleration.z = 9.8;
+  ImuSample sample;
+  Eigen::Matrix3d rate_covariance;
+  ASSERT_TRUE(imuToSample(imu, base_to_imu, &sample, &rate_covariance).accepted());
+  EXPECT_TRUE(sample.has_specific_force);
+  EXPECT_TRUE(sample.specific_force_base.isApprox(Eigen::Vector3d(0, 1.5, 9.8), 1e-12))
+      << sample.specific_force_base.transpose();
+  imu.linear_acceleration_covariance[0] = -1;
+  ASSERT_TRUE(imuToSample(imu, base_to_imu, &sample, &rate_covariance).accepted());
+  EXPECT_FALSE(sample.has_specific_force);
+}
+
 TEST(ImuAdapter, PitchOfAMountedImuBecomesTheBasePitch) {
   // IMU pitched nose-down by 10 degrees relative to the base; the aircraft is level.
   const Eigen::Quaterniond base_to_imu(Eigen::AngleAxisd(degToRad(10), Eigen::Vector3d::UnitY()));

@@ -19,7 +19,7 @@ std::string loadError(const std::string& yaml) {
 }
 
 TEST(ScenarioLoader, EveryShippedScenarioLoadsAndCanBeSimulated) {
-  const char* shipped[] = {"default", "ci_short", "crosswind", "crosswind_strong", "clutter", "dead_beacons",
+  const char* shipped[] = {"default", "ci_short", "crosswind", "crosswind_strong", "clutter", "dead_beacon", "dead_beacons",
                            "yaw_bias", "blinding", "long_approach", "distorted", "recorded_pseq1"};
   for (const std::string name : shipped) {
     const std::string path = kScenarioDir + "/" + name + ".yaml";

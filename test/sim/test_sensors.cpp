@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "beacon_landing/core/geometry.hpp"
 #include "beacon_landing/sim/mounts.hpp"
@@ -58,11 +60,34 @@ TEST(ImuSimulator, YawDriftsAndTiltErrorsStaySmall) {
 TEST(ImuSimulator, AccelerometerMeasuresSpecificForceInItsFrame) {
   ImuConfig config;
   config.accel_noise_mps2 = 0.0;
+  config.accel_bias_mps2 = 0.0;
   ImuSimulator imu(config, SiteConfig(), 1);
   TrajectoryState state;  // level, at rest, facing along the runway
   const ImuReading reading = imu.read(state);
   const Eigen::Vector3d expected = baseFromMount(config.mount).linear().transpose() * Eigen::Vector3d(0, 0, 9.81);
   EXPECT_LT((reading.linear_acceleration - expected).norm(), 1e-9);
+}
+
+// The bias is constant within a run, differs between seeds, and is of the configured size.
+TEST(ImuSimulator, AccelerometerBiasIsConstantPerSeed) {
+  ImuConfig config;
+  config.accel_noise_mps2 = 0.0;
+  config.accel_bias_mps2 = 0.1;
+  TrajectoryState state;
+  const Eigen::Vector3d unbiased = baseFromMount(config.mount).linear().transpose() * Eigen::Vector3d(0, 0, 9.81);
+  std::vector<Eigen::Vector3d> biases;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    ImuSimulator imu(config, SiteConfig(), seed);
+    const Eigen::Vector3d first = imu.read(state).linear_acceleration - unbiased;
+    state.t += 10.0;
+    EXPECT_LT((imu.read(state).linear_acceleration - unbiased - first).norm(), 1e-9);
+    EXPECT_LT(first.norm(), 0.6);
+    biases.push_back(first);
+  }
+  EXPECT_GT((biases[0] - biases[1]).norm(), 1e-3);
+  double sum_sq = 0.0;
+  for (const Eigen::Vector3d& b : biases) sum_sq += b.squaredNorm();
+  EXPECT_NEAR(std::sqrt(sum_sq / (3.0 * biases.size())), 0.1, 0.05);
 }
 
 TEST(AltimeterSimulator, RangesDownAndReportsInfinityBeyondMaxRange) {

@@ -68,6 +68,7 @@ struct FilterConfig {
   double centroid_sigma_px = 0.3;     // filter/centroid_sigma_px: detector centroid noise for the refinement
   bool smooth_position = true;        // filter/smooth_position: Kalman filter over the refined positions (position_smoother.hpp)
   double smoother_acceleration_noise_m2ps3 = 3.0;  // filter/smoother_acceleration_noise_m2ps3: white acceleration of its velocity
+  double smoother_measured_acceleration_noise_m2ps3 = 0.1;  // filter/smoother_measured_acceleration_noise_m2ps3: the same, IMU-aided
   double smoother_diffusion_m2ps = 0.05;  // filter/smoother_diffusion_m2ps: its position random walk on top
   double refine_min_relative_amplitude = 0.2;  // filter/refine_min_relative_amplitude: of the associated lights' median amplitude
   double refine_prior_inflation = 16.0;  // filter/refine_prior_inflation: PF covariance scale used as the refinement's prior

@@ -18,6 +18,8 @@
 namespace beacon_landing {
 
 constexpr double kPi = 3.14159265358979323846;
+/*! Standard gravity, m/s^2: what an accelerometer at rest reads, up to the local variation. */
+constexpr double kStandardGravity = 9.80665;
 
 inline constexpr double degToRad(double deg) { return deg * kPi / 180.0; }
 inline constexpr double radToDeg(double rad) { return rad * 180.0 / kPi; }

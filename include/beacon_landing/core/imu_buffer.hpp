@@ -25,6 +25,10 @@ class ImuBuffer {
    *  \p max_extrapolation_s newer than the newest sample. */
   bool attitudeAt(double stamp, double max_extrapolation_s, ImuSample* out) const;
 
+  /*! Mean specific force (base frame) of the samples stamped in (\p from, \p to]; false when
+   *  there is none or one of them has no specific force. */
+  bool meanSpecificForce(double from, double to, Eigen::Vector3d* mean_base) const;
+
  private:
   const ImuSample& at(size_t logical) const { return ring_[(head_ + logical) % ring_.size()]; }
 

@@ -11,6 +11,11 @@
  *  that the fixes, each metres uncertain, pulled back only slowly. The cloud's velocity now only
  *  starts the filter; from there the fixes alone tell the velocity, to decimetres per second
  *  within seconds.
+ *
+ *  Given the accelerometer's acceleration over the frame interval, the prediction integrates it
+ *  (the fixes then only correct its error), so braking on the rollout and the flare do not make
+ *  it lag: close in the fixes pin the along-runway position only to decimetres a frame, and a
+ *  constant-velocity model under 2 m/s^2 of braking stood 0.1-0.17 m behind for a second.
  */
 
 #include <Eigen/Core>
@@ -21,6 +26,9 @@ struct PositionSmootherOptions {
   /*! Spectral density of the white acceleration the velocity may take up (gusts, the flare,
    *  braking), (m/s^2)^2 per Hz. */
   double acceleration_noise_m2ps3 = 3.0;
+  /*! The same when the acceleration is measured: only the accelerometer's error (its bias, the
+   *  attitude's error tilting gravity into it) is left to take up. */
+  double measured_acceleration_noise_m2ps3 = 0.1;
   /*! Random walk of the position on top, m^2 per second. */
   double diffusion_m2ps = 0.05;
   /*! A fix this many sigmas (Mahalanobis) away from the prediction is an outlier ... */
@@ -37,11 +45,16 @@ class PositionSmoother {
 
   void reset() { active_ = false; }
 
-  /*! Predicts to \p stamp and fuses the \p fix with covariance \p fix_covariance. \p velocity
-   *  (runway frame, covariance \p velocity_covariance) starts the velocity when the filter
-   *  (re)starts; otherwise the filter keeps its own. */
+  /*! Predicts to \p stamp, with the runway-frame \p acceleration over the interval when it is
+   *  measured (null: constant velocity), and fuses the \p fix with covariance \p fix_covariance.
+   *  \p velocity (runway frame, covariance \p velocity_covariance) starts the velocity when the
+   *  filter (re)starts; otherwise the filter keeps its own. */
   void update(double stamp, const Eigen::Vector3d& velocity, const Eigen::Matrix3d& velocity_covariance,
-              const Eigen::Vector3d& fix, const Eigen::Matrix3d& fix_covariance);
+              const Eigen::Vector3d& fix, const Eigen::Matrix3d& fix_covariance,
+              const Eigen::Vector3d* acceleration = nullptr);
+
+  bool active() const { return active_; }
+  double stamp() const { return stamp_; }
 
   Eigen::Vector3d position() const { return state_.head<3>(); }
   Eigen::Vector3d velocity() const { return state_.tail<3>(); }

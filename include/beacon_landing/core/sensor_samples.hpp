@@ -17,6 +17,10 @@ struct ImuSample {
   Eigen::Vector3d angular_velocity_base = Eigen::Vector3d::Zero();  // rad/s
   /*! Variance of roll and pitch, rad^2 (from the message's orientation covariance). */
   double roll_pitch_variance = 1e-5;
+  /*! The accelerometer's specific force (acceleration minus gravity), m/s^2, when the IMU gives
+   *  one (sensor_msgs: linear_acceleration_covariance[0] != -1). */
+  bool has_specific_force = false;
+  Eigen::Vector3d specific_force_base = Eigen::Vector3d::Zero();
 };
 
 /*! One altimeter range along the +x axis of the sensor frame (sensor_msgs/Range semantics). */

@@ -136,6 +136,7 @@ struct ImuConfig {
   double gyro_noise_radps = 0.002;
   double gyro_bias_radps = 0.001;            // drawn per seed with this sigma
   double accel_noise_mps2 = 0.05;
+  double accel_bias_mps2 = 0.1;              // drawn per seed with this sigma, each axis
 };
 
 struct AltimeterConfig {

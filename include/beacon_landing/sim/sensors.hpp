@@ -50,6 +50,7 @@ class ImuSimulator {
   Eigen::Isometry3d base_from_imu_;
   Eigen::Vector3d tilt_error_rad_;  // about imu_link's x and y
   Eigen::Vector3d gyro_bias_;
+  Eigen::Vector3d accel_bias_;
   FastRandom random_;
 };
 
