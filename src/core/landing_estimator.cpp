@@ -403,7 +403,7 @@ class LandingEstimator::Impl {
     // the fix's attitude (the IMU's heading may be degrees off; the fix's is not). A specific
     // force far from 1 g is no aircraft on approach or rollout (an IMU that fills zeros for an
     // acceleration it does not have; a hard touchdown's spike): that frame goes unaided.
-    Eigen::Vector3d specific_force_base;
+    Eigen::Vector3d specific_force_base = Eigen::Vector3d::Zero();
     const bool measured = smoother_.active() &&
                           imu_.meanSpecificForce(smoother_.stamp(), stamp, &specific_force_base) &&
                           std::abs(specific_force_base.norm() / kStandardGravity - 1.0) < 0.5;
