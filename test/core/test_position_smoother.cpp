@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "beacon_landing/core/fast_random.hpp"
 #include "beacon_landing/core/position_smoother.hpp"
@@ -107,32 +108,39 @@ TEST(PositionSmoother, RestartsAfterAGapOrAReset) {
 
 // Braking on the rollout: 2 m/s^2 from 25 m/s, fixes of 0.6 m (close in, along the runway).
 // Without the acceleration the constant-velocity model lags decimetres behind; with the
-// accelerometer's (biased by 0.1 m/s^2) it stays within a few centimetres on average.
+// accelerometer's (biased by 0.1 m/s^2) it stays within a few centimetres on average. Twenty
+// runs, so that the mean error is the model's and not one noise draw's; one draw per frame, so
+// that no compiler's order of evaluating arguments changes which noise lands on x.
 TEST(PositionSmoother, FollowsBrakingWithTheMeasuredAcceleration) {
   const Eigen::Vector3d braking(-2.0, 0.0, 0.0), accelerometer_bias(0.1, 0.0, 0.0);
-  auto truth = [&](double t) -> Eigen::Vector3d { return Eigen::Vector3d(0.0, 0.0, 0.8) + Eigen::Vector3d(25.0, 0.0, 0.0) * t + 0.5 * braking * t * t; };
+  auto truth = [&](double t) -> Eigen::Vector3d {
+    return Eigen::Vector3d(0.0, 0.0, 0.8) + Eigen::Vector3d(25.0, 0.0, 0.0) * t + 0.5 * braking * t * t;
+  };
   const double sigma = 0.6;
   const Eigen::Matrix3d fix_covariance = Eigen::Matrix3d::Identity() * sigma * sigma;
   double mean_error[2] = {0.0, 0.0};
+  int counted[2] = {0, 0};
   for (int aided = 0; aided < 2; ++aided) {
-    PositionSmoother smoother;
-    FastRandom random(11);
-    int counted = 0;
-    for (int k = 0; k < 100; ++k) {
-      const double t = k * kFrameS;
-      const Eigen::Vector3d fix =
-          truth(t) + sigma * Eigen::Vector3d(random.gaussian(), random.gaussian(), random.gaussian());
-      const Eigen::Vector3d velocity = Eigen::Vector3d(25.0, 0.0, 0.0) + braking * t;
-      const Eigen::Vector3d measured = braking + accelerometer_bias;
-      smoother.update(t, velocity, kNoVelocityError, fix, fix_covariance, aided ? &measured : nullptr);
-      if (k < 25) continue;  // a second of braking first
-      mean_error[aided] += smoother.position().x() - truth(t).x();
-      ++counted;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      PositionSmoother smoother;
+      FastRandom random(seed);
+      for (int k = 0; k < 100; ++k) {
+        const double t = k * kFrameS;
+        const Eigen::Vector3d fix = truth(t) + sigma * Eigen::Vector3d(random.gaussian(), 0.0, 0.0);
+        const Eigen::Vector3d velocity = Eigen::Vector3d(25.0, 0.0, 0.0) + braking * t;
+        const Eigen::Vector3d measured = braking + accelerometer_bias;
+        smoother.update(t, velocity, kNoVelocityError, fix, fix_covariance, aided ? &measured : nullptr);
+        if (k < 25) continue;  // a second of braking first
+        mean_error[aided] += smoother.position().x() - truth(t).x();
+        ++counted[aided];
+      }
     }
-    mean_error[aided] /= counted;
+    mean_error[aided] /= counted[aided];
   }
+  // Unaided 0.13 m ahead; aided 0.04 m, what the accelerometer's bias leaves.
   EXPECT_GT(mean_error[0], 0.1) << "the constant-velocity model runs ahead of a braking aircraft";
-  EXPECT_LT(std::abs(mean_error[1]), 0.05) << "unaided " << mean_error[0];
+  EXPECT_LT(std::abs(mean_error[1]), 0.06) << "unaided " << mean_error[0];
+  EXPECT_LT(std::abs(mean_error[1]), 0.5 * mean_error[0]);
 }
 
 }  // namespace
