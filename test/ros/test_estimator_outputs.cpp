@@ -76,7 +76,10 @@ TEST(EstimatorOutputs, DiagnosticsReportRatesDelaysStateSpreadLatencyAndHardware
   EXPECT_EQ(camera->hardware_id, "ir-camera-sn-0042");
   EXPECT_NEAR(std::stod(value(*camera, "Actual frequency")), 10.0, 3.0);  // publisher timer jitter
   EXPECT_EQ(value(*camera, "Minimum acceptable frequency").substr(0, 3), "7.2");  // 8 Hz - 10 %
-  EXPECT_EQ(imu->level, diagnostic_msgs::DiagnosticStatus::WARN) << imu->message;
+  // WARN for the rate; a sanitizer build under load may also see IMU stamps older than the
+  // delay bound, which raises it to ERROR (one CI run did): the rate's verdict must be there.
+  EXPECT_GE(imu->level, diagnostic_msgs::DiagnosticStatus::WARN) << imu->message;
+  EXPECT_NE(imu->message.find("Frequency too low"), std::string::npos) << imu->message;
   EXPECT_NEAR(std::stod(value(*imu, "Actual frequency")), 100.0, 40.0);  // a loaded machine's timer
   EXPECT_EQ(altimeter->level, diagnostic_msgs::DiagnosticStatus::OK) << altimeter->message;
   EXPECT_EQ(magnetometer->level, diagnostic_msgs::DiagnosticStatus::ERROR) << magnetometer->message;
