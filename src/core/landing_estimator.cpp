@@ -403,13 +403,15 @@ class LandingEstimator::Impl {
     // the fix's attitude (the IMU's heading may be degrees off; the fix's is not). A specific
     // force far from 1 g is no aircraft on approach or rollout (an IMU that fills zeros for an
     // acceleration it does not have; a hard touchdown's spike): that frame goes unaided.
-    Eigen::Vector3d specific_force_base = Eigen::Vector3d::Zero();
+    const PoseVector& p = refinement_.pose;  // x y z yaw pitch roll
+    Eigen::Vector3d specific_force_base, acceleration;
     const bool measured = smoother_.active() &&
                           imu_.meanSpecificForce(smoother_.stamp(), stamp, &specific_force_base) &&
                           std::abs(specific_force_base.norm() / kStandardGravity - 1.0) < 0.5;
-    const PoseVector& p = refinement_.pose;  // x y z yaw pitch roll
-    const Eigen::Vector3d acceleration =
-        rotationFromYawPitchRoll(p(3), p(4), p(5)) * specific_force_base - Eigen::Vector3d(0.0, 0.0, kStandardGravity);
+    if (measured) {
+      acceleration = rotationFromYawPitchRoll(p(3), p(4), p(5)) * specific_force_base -
+                     Eigen::Vector3d(0.0, 0.0, kStandardGravity);
+    }
     smoother_.update(stamp, moments_.velocity, moments_.velocity_covariance, p.head<3>(),
                      refinement_.covariance.topLeftCorner<3, 3>(), measured ? &acceleration : nullptr);
   }

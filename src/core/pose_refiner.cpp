@@ -40,7 +40,7 @@ void PoseRefiner::setGeometry(const CameraModel& camera, const Eigen::Isometry3d
   associated_amplitudes_.reserve(beacons.size());
 }
 
-void PoseRefiner::associate(const Eigen::Isometry3d& prior_view, const NearestLightField& field,
+int PoseRefiner::associate(const Eigen::Isometry3d& prior_view, const NearestLightField& field,
                             const FrameLights& lights, const Options& options) const {
   // Each beacon takes its nearest light within the association radius. A light that a second
   // beacon also falls on (within the radius plus the light's blob diameter: two blobs closer
@@ -65,7 +65,7 @@ void PoseRefiner::associate(const Eigen::Isometry3d& prior_view, const NearestLi
     if (a >= 0 && claimants_[static_cast<size_t>(a)] > 1) a = -1;
     if (a >= 0) associated_amplitudes_.push_back(lights.amplitude[static_cast<size_t>(a)]);
   }
-  if (associated_amplitudes_.empty()) return;
+  if (associated_amplitudes_.empty()) return 0;
   // Close in, the ground's texture resolves into faint local maxima, and one may lie within the
   // radius of a dead beacon or of a beacon the estimate projects a few pixels off: taken for the
   // beacon it cost up to 3.7 m and 0.9 deg of roll on short final (a speck a twentieth of the
@@ -74,8 +74,12 @@ void PoseRefiner::associate(const Eigen::Isometry3d& prior_view, const NearestLi
   const auto middle = associated_amplitudes_.begin() + static_cast<std::ptrdiff_t>(associated_amplitudes_.size() / 2);
   std::nth_element(associated_amplitudes_.begin(), middle, associated_amplitudes_.end());
   const double floor = options.min_relative_amplitude * *middle;
-  for (int& a : association_)
+  int associated = 0;
+  for (int& a : association_) {
     if (a >= 0 && lights.amplitude[static_cast<size_t>(a)] < floor) a = -1;
+    associated += a >= 0;
+  }
+  return associated;
 }
 
 Eigen::Isometry3d PoseRefiner::runwayToCamera(const PoseVector& pose) const {
@@ -105,8 +109,7 @@ RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& 
   if (camera_ == nullptr) return result;
 
   const Eigen::Isometry3d prior_view = runwayToCamera(prior);
-  associate(prior_view, field, lights, options);
-  for (const int a : association_) result.associated += a >= 0;
+  result.associated = associate(prior_view, field, lights, options);
   if (result.associated < options.min_associated) return result;
 
   const PoseMatrix prior_information = prior_covariance.inverse();

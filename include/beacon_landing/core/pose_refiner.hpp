@@ -55,8 +55,9 @@ class PoseRefiner {
                           double altimeter_sigma_m, const Options& options) const;
 
  private:
-  /*! Each beacon's light under \p prior_view, or -1: the association rules of refine(). */
-  void associate(const Eigen::Isometry3d& prior_view, const NearestLightField& field, const FrameLights& lights,
+  /*! Each beacon's light under \p prior_view, or -1: the association rules of refine(). Returns
+   *  the number of beacons associated. */
+  int associate(const Eigen::Isometry3d& prior_view, const NearestLightField& field, const FrameLights& lights,
                  const Options& options) const;
   /*! The runway-to-camera transform of \p pose: one per pose, not per beacon (its rotation
    *  takes three sines and cosines). */
