@@ -67,9 +67,12 @@ filter:
   injection_ratio: 0.01     # default 0.01. Fraction of particles probing along the runway per frame.
   injection_span_m: 150.0   # default 150 m. Half-width of those probes' jumps.
   injection_confirm_s: 3.0  # default 3 s. Probing goes on this long into TRACKING.
+  refinement_injection_ratio: 0.02  # default 0.02. Fraction of particles drawn per frame from the
+                            # refined pose and its covariance (while it converges): far out the cloud
+                            # can drift metres along a flat valley of the likelihood away from it.
   hypothesis_ratio: 0.2     # default 0.2. While acquiring, share of particles placed on pose
                             # hypotheses computed from pairs of lights.
-  roughening: 0.5           # default 0.5. Jitter after resampling, fraction of spread * N^(-1/7).
+  roughening: 0.5           # default 0.5. Jitter after resampling, fraction of spread * N^(-1/9).
   # Motion model.
   yaw_noise_deg: 0.2        # default 0.2 deg per sqrt(s), added to the IMU's yaw change.
   position_noise_m: 0.3     # default 0.3 m per sqrt(s).
@@ -93,7 +96,13 @@ filter:
   # Lifecycle.
   lost_timeout_s: 1.0       # default 1 s without usable beacons -> LOST.
   min_matched_beacons: 3    # default 3. Fewer matched beacons: the frame is not usable.
-  min_matched_ratio: 0.5    # default 0.5 of the visible beacons matched for a usable frame.
+  min_matched_ratio: 0.5    # default 0.5 of the visible beacons nearest the camera, as many as
+                            # lights were detected (far out only the nearest few are bright enough),
+                            # matched for a usable frame.
+  prior_gate_sigmas: 3.0    # default 3. While initialising, an estimate farther than this many
+                            # sigmas horizontally from the INS prior (carried forward by the prior
+                            # motion below, its sigmas grown with time) is not usable: far out a
+                            # wrong pose 600 m behind explained the few nearest lights and was tracked.
   match_radius_px: 3.0      # default 3 px. A beacon within this of a light is matched.
   mode_radius_m: 40.0       # default 40 m. The estimate is the mean of the particles this close
                             # to the best one.
@@ -113,7 +122,10 @@ filter:
   # The IMU's roll and pitch error is part of each particle's state (see particle_set.hpp).
   attitude_sigma_deg: 0.5   # default 0.5 deg. Sigma of that error, each axis.
   attitude_offset_time_constant_s: 60.0  # default 60 s. Correlation time of that error (it wanders
-                            # by attitude_sigma_deg over about this time, never beyond 5 deg).
+                            # by attitude_sigma_deg over about this time).
+  max_attitude_offset_deg: 2.0  # default 2 deg (4 sigma), at most 5. No particle's offset goes beyond:
+                            # far out a wrong pose 25 m too low explained the nearest lights with a
+                            # 2.4 deg pitch offset, reached by roughening, and was tracked for 4 s.
   centroid_sigma_px: 0.3    # default 0.3 px. Detector centroid noise assumed by the refinement
                             # (the simulator's is 0.08 px; the rest is room for lens-model and blob
                             # errors). Smaller trusts the lights more against the attitude prior:

@@ -198,19 +198,25 @@ BeaconMatch BeaconLikelihood::match(const NearestLightField& field, const Eigen:
                                     double match_radius_px) const {
   std::vector<Eigen::Vector2d>& ideal = match_ideal_;
   std::vector<bool>& visible = match_visible_;
-  project(position, yaw, attitude_offset, &ideal, &visible);
+  project(position, yaw, attitude_offset, &ideal, &visible, &match_depth_);
   BeaconMatch m;
   double sum = 0.0;
+  match_by_depth_.clear();
   for (size_t b = 0; b < ideal.size(); ++b) {
     if (!visible[b]) continue;
     ++m.visible;
     const double d = field.distance(ideal[b].x(), ideal[b].y());
-    if (d <= match_radius_px) {
+    const bool matched = d <= match_radius_px;
+    if (matched) {
       ++m.matched;
       sum += d;
     }
+    match_by_depth_.emplace_back(match_depth_[b], matched);
   }
   m.mean_matched_distance_px = m.matched > 0 ? sum / m.matched : 0.0;
+  m.nearest = std::min(m.visible, field.lightCount());
+  std::nth_element(match_by_depth_.begin(), match_by_depth_.begin() + m.nearest, match_by_depth_.end());
+  for (int k = 0; k < m.nearest; ++k) m.nearest_matched += match_by_depth_[static_cast<size_t>(k)].second;
   return m;
 }
 

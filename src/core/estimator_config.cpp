@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "beacon_landing/core/particle_set.hpp"
+
 namespace beacon_landing {
 
 namespace {
@@ -70,6 +72,7 @@ bool EstimatorConfig::validate(std::string* error) const {
   c.inRange("filter/resample_ess_ratio", filter.resample_ess_ratio, 0.0, 1.0);
   c.inRange("filter/acquisition_min_ess_ratio", filter.acquisition_min_ess_ratio, 0.0, 1.0);
   c.inRange("filter/injection_ratio", filter.injection_ratio, 0.0, 0.5);
+  c.inRange("filter/refinement_injection_ratio", filter.refinement_injection_ratio, 0.0, 0.5);
   c.inRange("filter/injection_span_m", filter.injection_span_m, 0.0, 10000.0);
   c.inRange("filter/injection_confirm_s", filter.injection_confirm_s, 0.0, 1000.0);
   c.inRange("filter/hypothesis_ratio", filter.hypothesis_ratio, 0.0, 1.0);
@@ -93,6 +96,7 @@ bool EstimatorConfig::validate(std::string* error) const {
   c.positive("filter/lost_timeout_s", filter.lost_timeout_s);
   c.inRange("filter/min_matched_beacons", filter.min_matched_beacons, 1, 1000);
   c.inRange("filter/min_matched_ratio", filter.min_matched_ratio, 0.0, 1.0);
+  c.positive("filter/prior_gate_sigmas", filter.prior_gate_sigmas);
   c.positive("filter/match_radius_px", filter.match_radius_px);
   c.inRange("filter/mode_radius_m", filter.mode_radius_m, 0.0, 100000.0);
   c.inRange("filter/min_mode_mass", filter.min_mode_mass, 0.0, 1.0);
@@ -102,6 +106,7 @@ bool EstimatorConfig::validate(std::string* error) const {
   c.positive("filter/imu_timeout_s", filter.imu_timeout_s);
   c.inRange("filter/attitude_sigma_deg", filter.attitude_sigma_deg, 0.001, 20.0);
   c.inRange("filter/attitude_offset_time_constant_s", filter.attitude_offset_time_constant_s, 0.1, 1e6);
+  c.inRange("filter/max_attitude_offset_deg", filter.max_attitude_offset_deg, 0.001, radToDeg(kMaxAttitudeOffsetRad));
   c.positive("filter/centroid_sigma_px", filter.centroid_sigma_px);
   c.positive("filter/smoother_acceleration_noise_m2ps3", filter.smoother_acceleration_noise_m2ps3);
   c.positive("filter/smoother_diffusion_m2ps", filter.smoother_diffusion_m2ps);

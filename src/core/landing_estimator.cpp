@@ -104,6 +104,7 @@ class LandingEstimator::Impl {
   void seed(const Eigen::Vector3d& position, double yaw, const Eigen::Vector4d& sigma, bool keep_motion) {
     const FilterConfig& f = config_.filter;
     const double attitude_sigma = degToRad(f.attitude_sigma_deg);
+    const double offset_bound = degToRad(f.max_attitude_offset_deg);
     for (int i = 0; i < particles_.size(); ++i) {
       particles_.x[i] = position.x() + sigma(0) * rng_.gaussian();
       particles_.y[i] = position.y() + sigma(1) * rng_.gaussian();
@@ -113,8 +114,8 @@ class LandingEstimator::Impl {
         particles_.track[i] = drawInitialTrack();
         particles_.climb[i] = degToRad(f.initial_climb_deg + f.initial_climb_sigma_deg * rng_.gaussian());
         particles_.speed[i] = std::max(0.0, f.initial_speed_mps + f.initial_speed_sigma_mps * rng_.gaussian());
-        particles_.roll_offset[i] = clampAttitudeOffset(attitude_sigma * rng_.gaussian());
-        particles_.pitch_offset[i] = clampAttitudeOffset(attitude_sigma * rng_.gaussian());
+        particles_.roll_offset[i] = clampAttitudeOffset(attitude_sigma * rng_.gaussian(), offset_bound);
+        particles_.pitch_offset[i] = clampAttitudeOffset(attitude_sigma * rng_.gaussian(), offset_bound);
       }
       particles_.log_weight[i] = 0.0;
       particles_.weight[i] = 1.0 / particles_.size();
@@ -269,6 +270,9 @@ class LandingEstimator::Impl {
       particles_.resampleSystematic(&rng_);
       motion_.roughen(moments_, &particles_, &rng_);
     }
+    if (refinement_.converged)
+      motion_.injectAroundPose(refinement_.pose, refinement_.covariance, imu_ypr.roll, imu_ypr.pitch, &particles_,
+                               &rng_);
 
     previous_imu_yaw_ = imu_yaw;
     has_previous_yaw_ = true;
@@ -305,7 +309,7 @@ class LandingEstimator::Impl {
                                             const BeaconMatch m = beacons_.match(
                                                 light_field_, h.position, h.yaw, cloud.attitude_offset,
                                                 f.match_radius_px);
-                                            return !isUsable(m);
+                                            return !isUsable(m) || !withinPrior(h.position);
                                           }),
                            hypothesis_list_.end());
     if (hypothesis_list_.empty()) return;
@@ -418,21 +422,33 @@ class LandingEstimator::Impl {
 
   bool isUsable(const BeaconMatch& m) const {
     const FilterConfig& f = config_.filter;
-    return m.matched >= f.min_matched_beacons && m.matched >= f.min_matched_ratio * m.visible;
+    return m.matched >= f.min_matched_beacons && m.nearest_matched >= f.min_matched_ratio * m.nearest;
+  }
+
+  /*! While initialising, whether \p position lies within filter/prior_gate_sigmas of the INS
+   *  prior carried forward; after a loss the prior says nothing any more. */
+  bool withinPrior(const Eigen::Vector3d& position) const {
+    if (state_ != EstimatorState::kInitializing) return true;
+    const PriorPose prior = prior_track_.now(config_.filter);
+    const Eigen::Vector2d offset = (position - prior.position).head<2>();
+    const double gate = config_.filter.prior_gate_sigmas;
+    return std::abs(offset.x()) <= gate * prior.sigma(0) && std::abs(offset.y()) <= gate * prior.sigma(1);
   }
 
   void updateLifecycle(double stamp, const BeaconMatch& match, bool imu_timed_out) {
     const FilterConfig& f = config_.filter;
     reseeded_ = false;
-    // A frame is usable when the estimate explains it and the cloud agrees on one place.
-    const bool usable = !imu_timed_out && isUsable(match) && moments_.mode_mass >= f.min_mode_mass;
+    // A frame is usable when the estimate explains it, where the prior allows it, and the cloud
+    // agrees on one place.
+    const bool explains = isUsable(match) && withinPrior(moments_.position);
+    const bool usable = !imu_timed_out && explains && moments_.mode_mass >= f.min_mode_mass;
     usable_streak_ = usable ? usable_streak_ + 1 : 0;
     if (usable) last_usable_stamp_ = stamp;
     const bool lights_present = static_cast<int>(detections_.size()) >= f.min_matched_beacons;
     // Poor is an estimate that does not explain the lights. A cloud that explains them but still
     // spreads along the runway (far out) is converging: re-seeding it for that started it over
     // every 0.4 s and held default seed 3 in INITIALIZING for 8 s.
-    poor_streak_ = (!isUsable(match) && lights_present) ? poor_streak_ + 1 : 0;
+    poor_streak_ = (!explains && lights_present) ? poor_streak_ + 1 : 0;
 
     switch (state_) {
       case EstimatorState::kTracking:

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <Eigen/Cholesky>
 
 #include "beacon_landing/core/fast_sincos.hpp"
 #include "beacon_landing/core/geometry.hpp"
@@ -29,6 +30,7 @@ void MotionModel::predict(double dt, double yaw_change, double noise_scale, Part
   const double offset_decay = std::exp(-dt / config_.attitude_offset_time_constant_s);
   const double offset_sigma =
       degToRad(config_.attitude_sigma_deg) * std::sqrt(1.0 - offset_decay * offset_decay) * noise_scale;
+  const double offset_bound = degToRad(config_.max_attitude_offset_deg);
   const int n = p->size();
   for (int i = 0; i < n; ++i) {
     p->yaw[i] = wrapAngle(p->yaw[i] + yaw_change + yaw_sigma * rng->gaussian());
@@ -43,8 +45,10 @@ void MotionModel::predict(double dt, double yaw_change, double noise_scale, Part
     p->x[i] += horizontal * track_sc.cos + position_sigma * rng->gaussian();
     p->y[i] += horizontal * track_sc.sin + position_sigma * rng->gaussian();
     p->z[i] += speed * climb_sc.sin * dt + position_sigma * rng->gaussian();
-    p->roll_offset[i] = clampAttitudeOffset(offset_decay * p->roll_offset[i] + offset_sigma * rng->gaussian());
-    p->pitch_offset[i] = clampAttitudeOffset(offset_decay * p->pitch_offset[i] + offset_sigma * rng->gaussian());
+    p->roll_offset[i] =
+        clampAttitudeOffset(offset_decay * p->roll_offset[i] + offset_sigma * rng->gaussian(), offset_bound);
+    p->pitch_offset[i] =
+        clampAttitudeOffset(offset_decay * p->pitch_offset[i] + offset_sigma * rng->gaussian(), offset_bound);
   }
 }
 
@@ -59,14 +63,15 @@ void MotionModel::roughen(const CloudMoments& m, ParticleSet* p, FastRandom* rng
   const double syaw = scale * std::sqrt(m.pose_covariance(3, 3));
   const double sroll = scale * std::sqrt(m.attitude_offset_covariance(0, 0));
   const double spitch = scale * std::sqrt(m.attitude_offset_covariance(1, 1));
+  const double offset_bound = degToRad(config_.max_attitude_offset_deg);
   const int n = p->size();
   for (int i = 0; i < n; ++i) {
     p->x[i] += sx * rng->gaussian();
     p->y[i] += sy * rng->gaussian();
     p->z[i] += sz * rng->gaussian();
     p->yaw[i] = wrapAngle(p->yaw[i] + syaw * rng->gaussian());
-    p->roll_offset[i] = clampAttitudeOffset(p->roll_offset[i] + sroll * rng->gaussian());
-    p->pitch_offset[i] = clampAttitudeOffset(p->pitch_offset[i] + spitch * rng->gaussian());
+    p->roll_offset[i] = clampAttitudeOffset(p->roll_offset[i] + sroll * rng->gaussian(), offset_bound);
+    p->pitch_offset[i] = clampAttitudeOffset(p->pitch_offset[i] + spitch * rng->gaussian(), offset_bound);
   }
 }
 
@@ -77,6 +82,30 @@ void MotionModel::injectAlongRunway(ParticleSet* p, FastRandom* rng) const {
   for (int k = 0; k < count; ++k) {
     const int i = std::min(n - 1, static_cast<int>(rng->uniform() * n));
     p->x[i] += span * (2.0 * rng->uniform() - 1.0);
+  }
+}
+
+void MotionModel::injectAroundPose(const Eigen::Matrix<double, 6, 1>& pose,
+                                   const Eigen::Matrix<double, 6, 6>& covariance, double roll, double pitch,
+                                   ParticleSet* p, FastRandom* rng) const {
+  const int n = p->size();
+  const int count = static_cast<int>(config_.refinement_injection_ratio * n + rng->uniform());
+  if (count == 0) return;
+  const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(covariance);
+  if (llt.info() != Eigen::Success) return;
+  const Eigen::Matrix<double, 6, 6> l = llt.matrixL();
+  const double offset_bound = degToRad(config_.max_attitude_offset_deg);
+  for (int k = 0; k < count; ++k) {
+    const int i = std::min(n - 1, static_cast<int>(rng->uniform() * n));
+    Eigen::Matrix<double, 6, 1> standard;
+    for (int d = 0; d < 6; ++d) standard(d) = rng->gaussian();
+    const Eigen::Matrix<double, 6, 1> draw = pose + l * standard;
+    p->x[i] = draw(0);
+    p->y[i] = draw(1);
+    p->z[i] = draw(2);
+    p->yaw[i] = wrapAngle(draw(3));
+    p->pitch_offset[i] = clampAttitudeOffset(wrapAngle(draw(4) - pitch), offset_bound);
+    p->roll_offset[i] = clampAttitudeOffset(wrapAngle(draw(5) - roll), offset_bound);
   }
 }
 

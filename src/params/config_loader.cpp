@@ -116,6 +116,7 @@ void loadFilter(KeyLoader& keys, FilterConfig* c) {
   keys.number("filter/resample_ess_ratio", &c->resample_ess_ratio);
   keys.number("filter/acquisition_min_ess_ratio", &c->acquisition_min_ess_ratio);
   keys.number("filter/injection_ratio", &c->injection_ratio);
+  keys.number("filter/refinement_injection_ratio", &c->refinement_injection_ratio);
   keys.number("filter/injection_span_m", &c->injection_span_m);
   keys.number("filter/injection_confirm_s", &c->injection_confirm_s);
   keys.number("filter/hypothesis_ratio", &c->hypothesis_ratio);
@@ -139,6 +140,7 @@ void loadFilter(KeyLoader& keys, FilterConfig* c) {
   keys.number("filter/lost_timeout_s", &c->lost_timeout_s);
   keys.integer("filter/min_matched_beacons", &c->min_matched_beacons);
   keys.number("filter/min_matched_ratio", &c->min_matched_ratio);
+  keys.number("filter/prior_gate_sigmas", &c->prior_gate_sigmas);
   keys.number("filter/match_radius_px", &c->match_radius_px);
   keys.number("filter/mode_radius_m", &c->mode_radius_m);
   keys.number("filter/min_mode_mass", &c->min_mode_mass);
@@ -149,6 +151,7 @@ void loadFilter(KeyLoader& keys, FilterConfig* c) {
   keys.flag("filter/refine", &c->refine);
   keys.number("filter/attitude_sigma_deg", &c->attitude_sigma_deg);
   keys.number("filter/attitude_offset_time_constant_s", &c->attitude_offset_time_constant_s);
+  keys.number("filter/max_attitude_offset_deg", &c->max_attitude_offset_deg);
   keys.number("filter/centroid_sigma_px", &c->centroid_sigma_px);
   keys.number("filter/refine_prior_inflation", &c->refine_prior_inflation);
   keys.number("filter/refine_min_relative_amplitude", &c->refine_min_relative_amplitude);

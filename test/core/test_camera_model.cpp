@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 
 #include <opencv2/calib3d.hpp>
@@ -146,4 +147,52 @@ TEST(CameraModel, StrongBarrelLensPastItsFoldBuilds) {
     const Eigen::Vector2d centre = camera.pixelToIdeal({320.0, 240.0});
     EXPECT_TRUE(camera.idealIsInImage(centre.x(), centre.y()));
   }
+}
+
+TEST(BeaconLikelihood, MatchCountsTheNearestBeaconsAsManyAsThereAreLights) {
+  const CameraModel camera = test::makeCamera(false);
+  const Eigen::Isometry3d base_to_camera = test::makeBaseToCamera();
+  const RunwayModel runway = test::makeRunway();
+  BeaconLikelihood likelihood;
+  likelihood.setBeacons(runway.beacons);
+  const test::TruthPose pose = test::approachPose(0.0);
+  likelihood.prepare(camera, base_to_camera, pose.roll, pose.pitch);
+  std::vector<Eigen::Vector2d> ideal;
+  std::vector<bool> visible;
+  std::vector<double> depth;
+  likelihood.project(pose.position, pose.yaw, Eigen::Vector2d::Zero(), &ideal, &visible, &depth);
+  std::vector<size_t> by_depth;
+  for (size_t b = 0; b < ideal.size(); ++b)
+    if (visible[b]) by_depth.push_back(b);
+  ASSERT_GE(by_depth.size(), 12u);
+  std::sort(by_depth.begin(), by_depth.end(), [&](size_t a, size_t b) { return depth[a] < depth[b]; });
+  const Eigen::Vector2d lo = camera.idealBoundsMin(), size = camera.idealBoundsSize();
+  auto fieldOf = [&](const std::vector<size_t>& lit, int hot_spots = 0) {
+    std::vector<Eigen::Vector2d> lights;
+    for (size_t b : lit) lights.push_back(ideal[b]);
+    for (int k = 0; k < hot_spots; ++k) lights.emplace_back(lo.x() + 5.0 + 40.0 * k, lo.y() + 5.0);
+    NearestLightField field;
+    field.build(lights, lo.x(), lo.y(), size.x(), size.y(), 48.0);
+    return field;
+  };
+  // Far out only the four nearest beacons are bright enough: the true pose matches all four of
+  // the four nearest, though only a quarter of the visible beacons.
+  const NearestLightField near_lit = fieldOf({by_depth.begin(), by_depth.begin() + 4});
+  const BeaconMatch truth = likelihood.match(near_lit, pose.position, pose.yaw, Eigen::Vector2d::Zero(), 3.0);
+  EXPECT_EQ(truth.visible, static_cast<int>(by_depth.size()));
+  EXPECT_EQ(truth.matched, 4);
+  EXPECT_EQ(truth.nearest, 4);
+  EXPECT_EQ(truth.nearest_matched, 4);
+  // Four lights where the farthest beacons project: as many matches or more (far beacons lie
+  // within pixels of each other), none of them near.
+  const NearestLightField far_lit = fieldOf({by_depth.end() - 4, by_depth.end()});
+  const BeaconMatch far = likelihood.match(far_lit, pose.position, pose.yaw, Eigen::Vector2d::Zero(), 3.0);
+  EXPECT_GE(far.matched, 4);
+  EXPECT_EQ(far.nearest, 4);
+  EXPECT_EQ(far.nearest_matched, 0);
+  // More lights than visible beacons (hot spots in the top corner): every visible beacon counts.
+  const NearestLightField all_lit = fieldOf(by_depth, 3);
+  const BeaconMatch cluttered = likelihood.match(all_lit, pose.position, pose.yaw, Eigen::Vector2d::Zero(), 3.0);
+  EXPECT_EQ(cluttered.nearest, cluttered.visible);
+  EXPECT_EQ(cluttered.nearest_matched, cluttered.visible);
 }

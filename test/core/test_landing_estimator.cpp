@@ -167,6 +167,28 @@ TEST(LandingEstimator, TheLightsCorrectTheImusPitchError) {
   EXPECT_LT(radToDeg(worst_pitch), 0.5 * radToDeg(pitch_bias)) << "the published pitch must beat the IMU's";
 }
 
+// An INS prior that claims 5 m while it is 50 m off to the side: with the gate open the lights
+// are found and tracked at once; with it, a pose ten sigmas from the prior is not (nor the
+// lateral alias that puts one row of beacons onto the other, 24 m from the truth).
+TEST(LandingEstimator, DoesNotTrackAPoseThePriorRulesOut) {
+  const test::TruthPose start = test::approachPose(0.0, kStartDistance);
+  auto firstTracking = [&](double gate_sigmas) {
+    EstimatorConfig config = makeConfig(start, Eigen::Vector4d(0.0, 50.0, 1.0, degToRad(0.5)));
+    config.prior.sigma_xy = 5.0;
+    // The prior's sigmas grow slowly: 3 sigma stay under 18 m for the 6 s of the run.
+    config.filter.initial_track_sigma_deg = 1.0;
+    config.filter.initial_speed_sigma_mps = 0.5;
+    config.filter.prior_gate_sigmas = gate_sigmas;
+    LandingEstimator estimator(config);
+    const ApproachRun run = flyApproach(&estimator, test::makeCamera(false), 6.0, 0.0);
+    for (size_t i = 0; i < run.stamps.size(); ++i)
+      if (run.states[i] == EstimatorState::kTracking) return run.stamps[i];
+    return 1e9;
+  };
+  EXPECT_LT(firstTracking(1e6), 2.0);
+  EXPECT_EQ(firstTracking(3.0), 1e9);
+}
+
 TEST(LandingEstimator, DeclaresLostInABlackoutAndRecovers) {
   const test::TruthPose start = test::approachPose(0.0, kStartDistance);
   LandingEstimator estimator(makeConfig(start, Eigen::Vector4d(20.0, 10.0, 2.0, degToRad(1.0))));

@@ -36,6 +36,13 @@ struct BeaconMatch {
   int visible = 0;
   int matched = 0;
   double mean_matched_distance_px = 0.0;
+  /*! The visible beacons nearest the camera, as many as there are lights (or all visible ones),
+   *  and how many of them matched. Far out a wide-angle lens has every beacon in view while
+   *  only the nearest few are bright enough to detect: the share of all visible beacons
+   *  matched is then low for the true pose too, while a wrong pose that explains a few lights
+   *  with far beacons leaves the near ones unmatched. */
+  int nearest = 0;
+  int nearest_matched = 0;
 };
 
 class BeaconLikelihood {
@@ -84,6 +91,8 @@ class BeaconLikelihood {
   // Reused by match() so that scoring the estimate does not allocate per frame.
   mutable std::vector<Eigen::Vector2d> match_ideal_;
   mutable std::vector<bool> match_visible_;
+  mutable std::vector<double> match_depth_;
+  mutable std::vector<std::pair<double, bool>> match_by_depth_;  // (depth, matched) of the visible beacons
 };
 
 }  // namespace beacon_landing

@@ -33,9 +33,10 @@ struct FilterConfig {
   double acquisition_min_ess_ratio = 0.2;  // filter/acquisition_min_ess_ratio: tempering keeps ESS above this while acquiring
   double injection_ratio = 0.01;      // filter/injection_ratio: fraction of particles probing along the runway per frame
   double injection_span_m = 150.0;    // filter/injection_span_m: half-width of those probes' jumps
-  double injection_confirm_s = 3.0;   // filter/injection_confirm_s: probing goes on this long into TRACKING
+  double injection_confirm_s = 3.0;
+  double refinement_injection_ratio = 0.02;  // filter/refinement_injection_ratio: fraction of particles drawn around the refined pose per frame   // filter/injection_confirm_s: probing goes on this long into TRACKING
   double hypothesis_ratio = 0.2;      // filter/hypothesis_ratio: share of particles placed on two-light pose hypotheses while acquiring
-  double roughening = 0.5;            // filter/roughening: jitter after resampling, fraction of spread * N^(-1/7)
+  double roughening = 0.5;            // filter/roughening: jitter after resampling, fraction of spread * N^(-1/9)
   double yaw_noise_deg = 0.2;         // filter/yaw_noise_deg: per sqrt(second), added to the IMU yaw change
   double position_noise_m = 0.3;     // filter/position_noise_m: per sqrt(second)
   double track_noise_deg = 1.0;       // filter/track_noise_deg: movement azimuth random walk per sqrt(s)
@@ -54,7 +55,8 @@ struct FilterConfig {
   double heading_max_age_s = 0.2;     // filter/heading_max_age_s
   double lost_timeout_s = 1.0;        // filter/lost_timeout_s: no usable beacons this long -> LOST
   int min_matched_beacons = 3;        // filter/min_matched_beacons: fewer matched -> frame not usable
-  double min_matched_ratio = 0.5;     // filter/min_matched_ratio: of visible beacons, to call a frame usable
+  double min_matched_ratio = 0.5;     // filter/min_matched_ratio: of the nearest visible beacons, to call a frame usable
+  double prior_gate_sigmas = 3.0;     // filter/prior_gate_sigmas: while initialising, a pose farther from the prior is not usable
   double match_radius_px = 3.0;       // filter/match_radius_px: a beacon within this of a light is matched
   double mode_radius_m = 40.0;        // filter/mode_radius_m: the estimate is the mean of the particles this close to the best
   double min_mode_mass = 0.8;         // filter/min_mode_mass: weight the mode must hold for a frame to be usable
@@ -65,6 +67,7 @@ struct FilterConfig {
   bool refine = true;                 // filter/refine: Gauss-Newton polish of the estimate on the associated beacons
   double attitude_sigma_deg = 0.5;    // filter/attitude_sigma_deg: sigma of the IMU's roll/pitch error (a particle state)
   double attitude_offset_time_constant_s = 60.0;  // filter/attitude_offset_time_constant_s: its correlation time
+  double max_attitude_offset_deg = 2.0;  // filter/max_attitude_offset_deg: no particle's roll/pitch offset goes beyond
   double centroid_sigma_px = 0.3;     // filter/centroid_sigma_px: detector centroid noise for the refinement
   bool smooth_position = true;        // filter/smooth_position: Kalman filter over the refined positions (position_smoother.hpp)
   double smoother_acceleration_noise_m2ps3 = 3.0;  // filter/smoother_acceleration_noise_m2ps3: white acceleration of its velocity

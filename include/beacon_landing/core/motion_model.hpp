@@ -7,6 +7,8 @@
  *  pitch errors are slow mean-reverting (Ornstein-Uhlenbeck) processes.
  */
 
+#include <Eigen/Core>
+
 #include "beacon_landing/core/estimator_config.hpp"
 #include "beacon_landing/core/particle_set.hpp"
 
@@ -30,6 +32,17 @@ class MotionModel {
    *  these probes a cloud locked on such an alias would never see the true mode's better fit
    *  (the "random particle injection" of augmented MCL, restricted to the ambiguous axis). */
   void injectAlongRunway(ParticleSet* particles, FastRandom* rng) const;
+
+  /*! Moves a small random fraction of the particles onto draws from the refined pose's Gaussian
+   *  (\p pose: x y z yaw pitch roll, \p covariance of the same order); \p roll and \p pitch
+   *  are the IMU's, the draws' attitude becomes the particles' offsets to them. Far out the
+   *  likelihood's valley (along the runway, height, pitch and roll trading against each other)
+   *  is long and flat: the cloud can drift along it, metres from the refinement's optimum, and
+   *  an altimeter reading that cuts the valley then picks the particles at the wrong place in
+   *  it. The probes keep the cloud's support where the refinement is. Each keeps the motion
+   *  (track, climb, speed) and the weight of the particle it replaces. */
+  void injectAroundPose(const Eigen::Matrix<double, 6, 1>& pose, const Eigen::Matrix<double, 6, 6>& covariance,
+                        double roll, double pitch, ParticleSet* particles, FastRandom* rng) const;
 
  private:
   FilterConfig config_;

@@ -22,11 +22,12 @@
 
 namespace beacon_landing {
 
-/*! Bound of the attitude offsets: an attitude solution off by more than this is broken, not
- *  biased; the bound also keeps the likelihood's small-angle series exact to 1e-7. */
+/*! The widest bound of the attitude offsets (filter/max_attitude_offset_deg may only narrow
+ *  it): an attitude solution off by more than this is broken, not biased; the bound also keeps
+ *  the likelihood's small-angle series exact to 1e-7. */
 constexpr double kMaxAttitudeOffsetRad = degToRad(5.0);
-inline double clampAttitudeOffset(double offset) {
-  return std::clamp(offset, -kMaxAttitudeOffsetRad, kMaxAttitudeOffsetRad);
+inline double clampAttitudeOffset(double offset, double bound_rad = kMaxAttitudeOffsetRad) {
+  return std::clamp(offset, -bound_rad, bound_rad);
 }
 
 /*! Weighted mean and covariance of the cloud; yaw and track use circular statistics. */
