@@ -204,9 +204,10 @@ BENCHMARK(BM_DetectorSpeckles)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(b
  *  build, BeaconLikelihood::prepare + accumulate, ParticleSet::normalize) and resampling
  *  (resampleSystematic + moments + roughen, forced on every frame: the worst case) at N
  *  particles, as LandingEstimator's TRACKING path does them. The cloud starts around the truth
- *  with a tracking spread and then runs as a filter on its own; detection is done untimed. */
-void BM_FilterUpdate(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
+ *  with a tracking spread and then runs as a filter on its own; detection is done untimed.
+ *  Times the whole update, or with \p weighting_only BeaconLikelihood::accumulate alone (with
+ *  \p kernel) on the same steady-state clouds. */
+void runFilter(benchmark::State& state, int n, BeaconLikelihood::Kernel kernel, bool weighting_only) {
   const Recording& rec = recording(640);
   const FilterConfig& fc = rec.config.filter;
   BeaconDetector detector(rec.config.detector);
@@ -260,29 +261,57 @@ void BM_FilterUpdate(benchmark::State& state) {
     detector.detect(rec.view(frame), &detections);  // untimed
 
     const std::uint64_t a0 = allocationCount();
-    timer.start();
+    if (!weighting_only) timer.start();
     motion.predict(dt, wrapAngle(now.yaw - before.yaw), 1.0, &particles, &rng);
     ideal.clear();
     for (const Detection& d : detections) ideal.push_back(rec.camera.pixelToIdeal({d.u, d.v}));
     field.build(ideal, rec.camera.idealBoundsMin().x(), rec.camera.idealBoundsMin().y(),
                 rec.camera.idealBoundsSize().x(), rec.camera.idealBoundsSize().y(), fc.max_distance_px);
     likelihood.prepare(rec.camera, rec.base_to_camera, now.roll, now.pitch);
-    likelihood.accumulate(field, lp, &particles);
+    if (weighting_only) timer.start();
+    likelihood.accumulate(field, lp, &particles, kernel);
+    if (weighting_only) timer.stop(state);
     ess_sum += particles.normalize();
     const CloudMoments moments = particles.moments(fc.mode_radius_m);
     particles.resampleSystematic(&rng);
     motion.roughen(moments, &particles, &rng);
-    timer.stop(state);
+    if (!weighting_only) timer.stop(state);
     allocs += allocationCount() - a0;
     ++frames;
     benchmark::DoNotOptimize(particles.x.data());
   }
-  state.counters["allocs_per_frame"] = static_cast<double>(allocs) / frames;
+  if (!weighting_only) state.counters["allocs_per_frame"] = static_cast<double>(allocs) / frames;
   state.counters["ess_ratio"] = ess_sum / frames / n;
   timer.report(state);
+}
+
+void BM_FilterUpdate(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  runFilter(state, n, BeaconLikelihood::Kernel::kAuto, false);
   state.SetLabel(std::to_string(n) + " particles, predict+weight+resample");
 }
 BENCHMARK(BM_FilterUpdate)->Arg(500)->Arg(2000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond)->UseManualTime();
+
+/*! The weighting alone, BeaconLikelihood::accumulate, in the filter of (2), with each of its
+ *  kernels (0: the portable one, 1: AVX2; skipped where the CPU has none). */
+void BM_BeaconScoring(benchmark::State& state) {
+  const bool portable = state.range(0) == 0;
+  const BeaconLikelihood::Kernel kernel = portable ? BeaconLikelihood::Kernel::kScalar : BeaconLikelihood::Kernel::kAvx2;
+  if (!BeaconLikelihood::kernelAvailable(kernel)) {
+    state.SkipWithError("the CPU does not run this kernel");
+    return;
+  }
+  const int n = static_cast<int>(state.range(1));
+  runFilter(state, n, kernel, true);
+  state.SetLabel(std::string(portable ? "portable" : "AVX2") + " kernel, " + std::to_string(n) + " particles, accumulate");
+}
+BENCHMARK(BM_BeaconScoring)
+    ->Args({0, 2000})
+    ->Args({1, 2000})
+    ->Args({0, 100000})
+    ->Args({1, 100000})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseManualTime();
 
 // ---- (3) the whole frame: LandingEstimator::processImage in TRACKING --------------------
 
@@ -501,6 +530,11 @@ class SummaryReporter : public benchmark::ConsoleReporter {
     for (int n : {500, 2000, 10000, 100000})
       row("(2)", "BM_FilterUpdate/" + std::to_string(n) + "/manual_time",
           "filter update (predict+weight+resample), " + std::to_string(n) + " particles");
+    for (int n : {2000, 100000})
+      for (int kernel : {0, 1})
+        row("(2w)", "BM_BeaconScoring/" + std::to_string(kernel) + "/" + std::to_string(n) + "/manual_time",
+            std::string("weighting alone (accumulate), ") + (kernel == 0 ? "portable" : "AVX2") + " kernel, " +
+                std::to_string(n) + " p.");
     for (int n : {500, 10000, 100000})
       row("(2')", "BM_WholeFrame/640/" + std::to_string(n) + "/manual_time",
           "processImage 640x512, " + std::to_string(n) + " particles, TRACKING");

@@ -7,6 +7,7 @@ add_library(beacon_landing_core
   src/core/particle_set.cpp
   src/core/motion_model.cpp
   src/core/beacon_likelihood.cpp
+  src/core/particle_scoring_avx2.cpp
   src/core/sensor_likelihoods.cpp
   src/core/pose_refiner.cpp
   src/core/pose_hypotheses.cpp

@@ -7,6 +7,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_nearest_light_field.cpp
     test/core/test_fast_sincos.cpp
     test/core/test_particle_set.cpp
+    test/core/test_particle_scoring.cpp
     test/core/test_landing_estimator.cpp
     test/core/test_exposure_controller.cpp
     test/core/test_approach_guidance.cpp

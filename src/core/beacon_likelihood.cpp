@@ -6,36 +6,10 @@
 
 #include "beacon_landing/core/fast_sincos.hpp"
 #include "beacon_landing/core/geometry.hpp"
+#include "beacon_landing/core/particle_scoring.hpp"
 #include "beacon_landing/core/vector_clones.hpp"
 
 namespace beacon_landing {
-
-namespace {
-// A beacon closer to the camera plane than this is treated as behind it: the projection of a
-// point at the camera's own depth is numerically meaningless.
-constexpr double kMinDepthM = 0.2;
-
-inline double robustCost(double d, double p, double q) {
-  return q == 1.0 ? d / (d + p) : d / std::pow(d + p, q);
-}
-
-// sin and cos by their series: the offsets stay within kMaxAttitudeOffsetRad, where the error is
-// below 1e-7, and a particle then needs no trigonometric call for its attitude.
-inline double smallSin(double a) { return a * (1.0 - a * a * (1.0 / 6.0)); }
-inline double smallCos(double a) {
-  const double a2 = a * a;
-  return 1.0 - a2 * (0.5 - a2 * (1.0 / 24.0));
-}
-
-// Bits set in a word. The generic x86-64 target has no popcnt instruction, and the builtin's
-// library call cost more than this.
-inline int bitCount(std::uint64_t x) {
-  x -= (x >> 1) & 0x5555555555555555ull;
-  x = (x & 0x3333333333333333ull) + ((x >> 2) & 0x3333333333333333ull);
-  x = (x + (x >> 4)) & 0x0F0F0F0F0F0F0F0Full;
-  return static_cast<int>((x * 0x0101010101010101ull) >> 56);
-}
-}  // namespace
 
 void BeaconLikelihood::prepare(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera,
                                double roll, double pitch) {
@@ -64,46 +38,8 @@ void BeaconLikelihood::setBeacons(const std::vector<Eigen::Vector2d>& beacons) {
 
 namespace {
 
-/*! The homography of one particle, row-major into \p h: h * (bx, by, 1) is the camera point
- *  of beacon (bx, by, 0), K R_bc^T (R^T Rz(-yaw) (b - T) - t_bc), R = Ry(pitch + pitch offset)
- *  Rx(roll + roll offset), the angles' sines and cosines by the addition theorems.
- *  M = R^T Rz(-yaw) [e1 e2 -T] is written out (its zeros skipped): one 3x3 product, not three. */
-inline void particleHomography(const BeaconLikelihood::ProjectionBasis& basis, double x, double y, double z,
-                               double yaw, double roll_offset, double pitch_offset, double h[9]) {
-  const SinCos yaw_sc = fastSinCos(yaw);
-  const double c = yaw_sc.cos, s = yaw_sc.sin;
-  const double gx = -(c * x + s * y), gy = s * x - c * y;
-  const double cro = smallCos(roll_offset), sro = smallSin(roll_offset);
-  const double cpo = smallCos(pitch_offset), spo = smallSin(pitch_offset);
-  const SinCos& roll = basis.roll;
-  const SinCos& pitch = basis.pitch;
-  const double cr = roll.cos * cro - roll.sin * sro, sr = roll.sin * cro + roll.cos * sro;
-  const double cp = pitch.cos * cpo - pitch.sin * spo, sp = pitch.sin * cpo + pitch.cos * spo;
-  // R^T = [cp 0 -sp; sp*sr cr cp*sr; sp*cr -sr cp*cr]
-  const double spsr = sp * sr, spcr = sp * cr, cpsr = cp * sr, cpcr = cp * cr;
-  const double m[9] = {c * cp,           s * cp,           gx * cp + z * sp,
-                       c * spsr - s * cr, s * spsr + c * cr, gx * spsr + gy * cr - z * cpsr,
-                       c * spcr + s * sr, s * spcr - c * sr, gx * spcr - gy * sr - z * cpcr};
-  const double* k = basis.k_camera;
-  for (int r = 0; r < 3; ++r) {
-    for (int col = 0; col < 3; ++col)
-      h[3 * r + col] = k[3 * r] * m[col] + k[3 * r + 1] * m[3 + col] + k[3 * r + 2] * m[6 + col];
-    h[3 * r + 2] -= basis.k_camera_offset[r];
-  }
-}
-
-/*! Everything the per-particle loop reads besides the particles. */
-struct ScoringInputs {
-  const BeaconLikelihood::ProjectionBasis* basis;
-  const CameraModel* camera;
-  const NearestLightField* field;
-  const LikelihoodParameters* parameters;
-  const double *beacon_x, *beacon_y;
-  int beacon_count;
-};
-
 BEACON_LANDING_VECTOR_CLONES
-void scoreParticles(const ScoringInputs& in, ParticleSet* particles) {
+void scoreParticles(const scoring::ScoringInputs& in, ParticleSet* particles) {
   const NearestLightField& field = *in.field;
   const CameraModel& camera = *in.camera;
   const LikelihoodParameters& lp = *in.parameters;
@@ -123,8 +59,8 @@ void scoreParticles(const ScoringInputs& in, ParticleSet* particles) {
   double depth[kChunk], u[kChunk], v[kChunk], d_sq[kChunk];
   for (int i = 0; i < n; ++i) {
     double h[9];
-    particleHomography(*in.basis, particles->x[i], particles->y[i], particles->z[i], particles->yaw[i],
-                       particles->roll_offset[i], particles->pitch_offset[i], h);
+    scoring::particleHomography(*in.basis, particles->x[i], particles->y[i], particles->z[i],
+                                particles->yaw[i], particles->roll_offset[i], particles->pitch_offset[i], h);
     double total = 0.0;  // summed in beacon order, as a scalar loop would
     std::uint64_t claimed = 0;
     for (int first = 0; first < in.beacon_count; first += kChunk) {
@@ -143,7 +79,7 @@ void scoreParticles(const ScoringInputs& in, ParticleSet* particles) {
       }
       for (int b = 0; b < count; ++b) {
         d_sq[b] = cap_sq;
-        if (!(depth[b] >= kMinDepthM) || !camera.idealIsInImage(u[b], v[b])) continue;
+        if (!(depth[b] >= scoring::kMinDepthM) || !camera.idealIsInImage(u[b], v[b])) continue;
         int light;
         d_sq[b] = field.nearestSquared(u[b], v[b], &light);
         // Branch-free: whether a beacon claims its light is data-dependent and mispredicts.
@@ -156,21 +92,36 @@ void scoreParticles(const ScoringInputs& in, ParticleSet* particles) {
           d_sq[b] = d / (d + p);  // now the cost
         }
       } else {
-        for (int b = 0; b < count; ++b) d_sq[b] = robustCost(std::sqrt(d_sq[b]), p, q);
+        for (int b = 0; b < count; ++b) d_sq[b] = scoring::robustCost(std::sqrt(d_sq[b]), p, q);
       }
       for (int b = 0; b < count; ++b) total += d_sq[b];
     }
-    const int unexplained = claimable - bitCount(claimed);
+    const int unexplained = claimable - scoring::bitCount(claimed);
     particles->log_weight[i] -= lp.gain * (total + lp.unexplained_light_cost * unexplained);
   }
 }
 
 }  // namespace
 
+bool BeaconLikelihood::kernelAvailable(Kernel kernel) {
+  if (kernel != Kernel::kAvx2) return true;
+#if BEACON_LANDING_HAS_AVX2_KERNEL
+  return scoring::avx2Supported();
+#else
+  return false;
+#endif
+}
+
 void BeaconLikelihood::accumulate(const NearestLightField& field, const LikelihoodParameters& lp,
-                                  ParticleSet* particles) const {
-  const ScoringInputs inputs{&basis_, camera_, &field, &lp, beacon_x_.data(), beacon_y_.data(),
-                             static_cast<int>(beacons_.size())};
+                                  ParticleSet* particles, Kernel kernel) const {
+  const scoring::ScoringInputs inputs{&basis_, camera_, &field, &lp, beacon_x_.data(), beacon_y_.data(),
+                                      static_cast<int>(beacons_.size())};
+#if BEACON_LANDING_HAS_AVX2_KERNEL
+  if (kernel != Kernel::kScalar && kernelAvailable(Kernel::kAvx2)) {
+    scoring::scoreParticlesAvx2(inputs, particles);
+    return;
+  }
+#endif
   scoreParticles(inputs, particles);
 }
 
@@ -178,15 +129,15 @@ void BeaconLikelihood::project(const Eigen::Vector3d& position, double yaw, cons
                                std::vector<Eigen::Vector2d>* ideal, std::vector<bool>* visible,
                                std::vector<double>* depth) const {
   double h_rows[9];
-  particleHomography(basis_, position.x(), position.y(), position.z(), yaw, attitude_offset.x(),
-                     attitude_offset.y(), h_rows);
+  scoring::particleHomography(basis_, position.x(), position.y(), position.z(), yaw, attitude_offset.x(),
+                              attitude_offset.y(), h_rows);
   const Eigen::Matrix3d h = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(h_rows);
   ideal->resize(beacons_.size());
   visible->resize(beacons_.size());
   if (depth != nullptr) depth->resize(beacons_.size());
   for (size_t b = 0; b < beacons_.size(); ++b) {
     const Eigen::Vector3d p = h * Eigen::Vector3d(beacons_[b].x(), beacons_[b].y(), 1.0);
-    const bool in_front = p.z() >= kMinDepthM;
+    const bool in_front = p.z() >= scoring::kMinDepthM;
     if (depth != nullptr) (*depth)[b] = p.z();
     (*ideal)[b] = in_front ? Eigen::Vector2d(p.head<2>() / p.z()) : Eigen::Vector2d(-1e9, -1e9);
     (*visible)[b] = in_front && camera_->idealIsInImage((*ideal)[b].x(), (*ideal)[b].y());

@@ -53,7 +53,7 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
   fine_cols_ = cols_ * kFinePerCell;
   fine_cell_ = cell_ / kFinePerCell;
   memo_enabled_ = lights_.size() <= static_cast<size_t>(INT16_MAX);
-  const size_t fine_cells = cells * kFinePerCell * kFinePerCell;
+  const size_t fine_cells = cells * kFinePerCell * kFinePerCell + 1;  // + MemoView's padding
   // A new epoch invalidates every fine cell at once; when the counter wraps, the stale stamps
   // are cleared so that none of them can pass for current.
   if (++epoch_ == 0 || fine_.size() != fine_cells) {

@@ -49,9 +49,16 @@ class BeaconLikelihood {
   double roll() const { return roll_; }
   double pitch() const { return pitch_; }
 
+  /*! The implementations of accumulate(), which give the same bits: kAuto is the fastest the
+   *  CPU runs, kScalar the portable loop (vector_clones.hpp), kAvx2 four particles at a time
+   *  (particle_scoring.hpp). */
+  enum class Kernel { kAuto, kScalar, kAvx2 };
+  /*! Whether this build and CPU run \p kernel; accumulate() takes kScalar for one that they do not. */
+  static bool kernelAvailable(Kernel kernel);
+
   /*! Adds the beacon log-likelihood of every particle to its log weight. */
   void accumulate(const NearestLightField& field, const LikelihoodParameters& parameters,
-                  ParticleSet* particles) const;
+                  ParticleSet* particles, Kernel kernel = Kernel::kAuto) const;
 
   /*! Scores one pose (the estimate): visible beacons, and those within \p match_radius_px.
    *  \p attitude_offset (roll, pitch) is added to the prepared attitude, as for a particle. */
@@ -65,8 +72,8 @@ class BeaconLikelihood {
                std::vector<Eigen::Vector2d>* ideal, std::vector<bool>* visible,
                std::vector<double>* depth = nullptr) const;
 
-  /*! What every particle's homography shares in a frame, in plain arrays: the per-particle
-   *  loop of the .cpp, built for two instruction sets (vector_clones.hpp), reads it. */
+  /*! What every particle's homography shares in a frame, in plain arrays: the kernels of
+   *  accumulate() (particle_scoring.hpp) read it. */
   struct ProjectionBasis {
     double k_camera[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // K * R_bc^T, row-major
     double k_camera_offset[3] = {0, 0, 0};             // K * R_bc^T * t_bc

@@ -68,6 +68,17 @@ class CameraModel {
     return inside_grid_[static_cast<size_t>(gy) * grid_cols_ + static_cast<size_t>(gx)] != 0;
   }
 
+  /*! idealIsInImage()'s grid in plain form (cols * rows bytes, row-major), for vectorised
+   *  callers (particle_scoring.hpp). */
+  struct VisibilityGrid {
+    double origin_u, origin_v, inv_cell;
+    int cols, rows;
+    const unsigned char* cells;
+  };
+  VisibilityGrid visibilityGrid() const {
+    return {grid_origin_u_, grid_origin_v_, inv_grid_cell_, grid_cols_, grid_rows_, inside_grid_.data()};
+  }
+
  private:
   void buildVisibilityGrid();
 

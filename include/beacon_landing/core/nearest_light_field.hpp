@@ -74,6 +74,35 @@ class NearestLightField {
   double cap() const { return cap_; }
   int lightCount() const { return static_cast<int>(lights_.size()); }
 
+  /*! Per fine cell: the build it was resolved in, and the lights (indices into the lights) that
+   *  can be nearest in it, other == light when one is; light is kNoLight when every point of
+   *  the cell is beyond the cap, kAmbiguous when more than two lights can be nearest. */
+  struct FineCell {
+    std::uint16_t epoch;
+    std::int16_t light, other;
+  };
+  static constexpr int kFinePerCell = 12;  // per coarse cell and axis: 1 px at the default cap
+  static constexpr std::int16_t kNoLight = -1, kAmbiguous = -2;
+
+  /*! The memo and the lights in plain form, for vectorised callers (particle_scoring.hpp):
+   *  they answer the queries that a current fine cell with one or two lights, or none, settles
+   *  exactly as nearestSquared() does, and pass every other query to nearestSquared(). The
+   *  fine cells are followed by one more, so that an 8-byte read of the last one stays inside
+   *  the buffer. */
+  struct MemoView {
+    double u0, v0, inv_cell, cap_sq;
+    int cols, rows, fine_cols;
+    bool enabled;
+    std::uint16_t epoch;
+    const FineCell* fine;
+    const double* lights;  // u, v of each light
+  };
+  MemoView memoView() const {
+    return {u0_,     v0_,           inv_cell_,    cap_sq_,
+            cols_,   rows_,         fine_cols_,   memo_enabled_,
+            epoch_,  fine_.data(),  lights_.empty() ? nullptr : lights_.data()->data()};
+  }
+
  private:
   /*! The exact query over a cell's lists. */
   double walkCell(int cell, double u, double v, int* index) const {
@@ -128,20 +157,11 @@ class NearestLightField {
   std::vector<LightBlock> blocks_;  // every cell's list, the one layout of build and queries
   std::vector<int> fill_count_;     // per cell: lights placed so far
 
-  /*! Per fine cell: the build it was resolved in, and the lights (indices into lights_) that
-   *  can be nearest in it, other == light when one is; light is kNoLight when every point of
-   *  the cell is beyond the cap, kAmbiguous when more than two lights can be nearest. */
-  struct FineCell {
-    std::uint16_t epoch;
-    std::int16_t light, other;
-  };
-  static constexpr int kFinePerCell = 12;  // per coarse cell and axis: 1 px at the default cap
-  static constexpr std::int16_t kNoLight = -1, kAmbiguous = -2;
   int fine_cols_ = 0;
   double fine_cell_ = 1.0;
   std::uint16_t epoch_ = 0;
   bool memo_enabled_ = false;  // light indices must fit a FineCell
-  mutable std::vector<FineCell> fine_;
+  mutable std::vector<FineCell> fine_;  // row-major, then one cell of padding (MemoView)
 
   /*! Works out a fine cell's lights from its coarse cell's list (see the file comment). */
   void resolveFineCell(int fine, FineCell* f) const;
