@@ -5,6 +5,7 @@
 
 #include "beacon_landing/core/fast_sincos.hpp"
 #include "beacon_landing/core/geometry.hpp"
+#include "beacon_landing/core/vector_clones.hpp"
 
 namespace beacon_landing {
 
@@ -12,6 +13,36 @@ namespace {
 // A fixed-wing on final never climbs or dives steeper than this; bounding the random walk keeps
 // particles out of impossible corners of the state space.
 constexpr double kMaxClimbRad = degToRad(30.0);
+
+/*! The deviates of predict()'s movement and offsets for a block of particles. */
+struct MotionNoise {
+  static constexpr int kBlock = 256;
+  double x[kBlock], y[kBlock], z[kBlock], roll[kBlock], pitch[kBlock];
+};
+
+/*! What predict() computes once per frame for the movement and the offsets. */
+struct MovementStep {
+  double dt, position_sigma, offset_decay, offset_sigma;
+};
+
+/*! The movement along each particle's direction and the offsets' decay (vector_clones.hpp). */
+BEACON_LANDING_VECTOR_CLONES
+void moveParticles(const MovementStep& step, const MotionNoise& noise, int count, const double* __restrict speed,
+                   const double* __restrict climb, const double* __restrict track, double* __restrict x,
+                   double* __restrict y, double* __restrict z, double* __restrict roll_offset,
+                   double* __restrict pitch_offset) {
+  const double dt = step.dt, position_sigma = step.position_sigma;
+  const double offset_decay = step.offset_decay, offset_sigma = step.offset_sigma;
+  for (int k = 0; k < count; ++k) {
+    const SinCos climb_sc = fastSinCos(climb[k]), track_sc = fastSinCos(track[k]);
+    const double horizontal = speed[k] * climb_sc.cos * dt;
+    x[k] += horizontal * track_sc.cos + position_sigma * noise.x[k];
+    y[k] += horizontal * track_sc.sin + position_sigma * noise.y[k];
+    z[k] += speed[k] * climb_sc.sin * dt + position_sigma * noise.z[k];
+    roll_offset[k] = clampAttitudeOffset(offset_decay * roll_offset[k] + offset_sigma * noise.roll[k]);
+    pitch_offset[k] = clampAttitudeOffset(offset_decay * pitch_offset[k] + offset_sigma * noise.pitch[k]);
+  }
+}
 }  // namespace
 
 void MotionModel::predict(double dt, double yaw_change, double noise_scale, ParticleSet* p,
@@ -30,21 +61,24 @@ void MotionModel::predict(double dt, double yaw_change, double noise_scale, Part
   const double offset_sigma =
       degToRad(config_.attitude_sigma_deg) * std::sqrt(1.0 - offset_decay * offset_decay) * noise_scale;
   const int n = p->size();
-  for (int i = 0; i < n; ++i) {
-    p->yaw[i] = wrapAngle(p->yaw[i] + yaw_change + yaw_sigma * rng->gaussian());
-    const double track = wrapAngle(p->track[i] + yaw_change + track_sigma * rng->gaussian());
-    const double climb = std::clamp(p->climb[i] + climb_sigma * rng->gaussian(), -kMaxClimbRad, kMaxClimbRad);
-    const double speed = std::max(0.0, p->speed[i] + speed_sigma * rng->gaussian());
-    p->track[i] = track;
-    p->climb[i] = climb;
-    p->speed[i] = speed;
-    const SinCos climb_sc = fastSinCos(climb), track_sc = fastSinCos(track);
-    const double horizontal = speed * climb_sc.cos * dt;
-    p->x[i] += horizontal * track_sc.cos + position_sigma * rng->gaussian();
-    p->y[i] += horizontal * track_sc.sin + position_sigma * rng->gaussian();
-    p->z[i] += speed * climb_sc.sin * dt + position_sigma * rng->gaussian();
-    p->roll_offset[i] = clampAttitudeOffset(offset_decay * p->roll_offset[i] + offset_sigma * rng->gaussian());
-    p->pitch_offset[i] = clampAttitudeOffset(offset_decay * p->pitch_offset[i] + offset_sigma * rng->gaussian());
+  // Blocks of particles in two passes: the draws, in the generator's order per particle, and the
+  // angles' random walks (wrapAngle branches) in a scalar pass; the movement and the offsets,
+  // sines and cosines included, in a branch-free pass the compiler vectorises.
+  MotionNoise noise;
+  for (int first = 0; first < n; first += MotionNoise::kBlock) {
+    const int count = std::min(MotionNoise::kBlock, n - first);
+    for (int k = 0; k < count; ++k) {
+      const int i = first + k;
+      p->yaw[i] = wrapAngle(p->yaw[i] + yaw_change + yaw_sigma * rng->gaussian());
+      p->track[i] = wrapAngle(p->track[i] + yaw_change + track_sigma * rng->gaussian());
+      p->climb[i] = std::clamp(p->climb[i] + climb_sigma * rng->gaussian(), -kMaxClimbRad, kMaxClimbRad);
+      p->speed[i] = std::max(0.0, p->speed[i] + speed_sigma * rng->gaussian());
+      for (double* deviates : {noise.x, noise.y, noise.z, noise.roll, noise.pitch}) deviates[k] = rng->gaussian();
+    }
+    const MovementStep step{dt, position_sigma, offset_decay, offset_sigma};
+    moveParticles(step, noise, count, p->speed.data() + first, p->climb.data() + first, p->track.data() + first,
+                  p->x.data() + first, p->y.data() + first, p->z.data() + first, p->roll_offset.data() + first,
+                  p->pitch_offset.data() + first);
   }
 }
 

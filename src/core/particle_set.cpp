@@ -6,10 +6,31 @@
 
 #include "beacon_landing/core/fast_sincos.hpp"
 #include "beacon_landing/core/geometry.hpp"
+#include "beacon_landing/core/vector_clones.hpp"
 
 namespace beacon_landing {
 
 namespace {
+/*! The velocity of every particle, and its yaw on the unit circle: a branch-free pass over the
+ *  arrays, which the compiler vectorises (vector_clones.hpp; fastSinCos is lane-wise), so that
+ *  the weighted sums after it, which must stay in particle order, are left with no
+ *  trigonometry. */
+BEACON_LANDING_VECTOR_CLONES
+void velocitiesAndHeadings(int n, const double* __restrict speed, const double* __restrict climb,
+                           const double* __restrict track, const double* __restrict yaw, double* __restrict vx,
+                           double* __restrict vy, double* __restrict vz, double* __restrict yaw_sin,
+                           double* __restrict yaw_cos) {
+  for (int i = 0; i < n; ++i) {
+    const SinCos c = fastSinCos(climb[i]), t = fastSinCos(track[i]), a = fastSinCos(yaw[i]);
+    const double s = speed[i];
+    vx[i] = s * c.cos * t.cos;
+    vy[i] = s * c.cos * t.sin;
+    vz[i] = s * c.sin;
+    yaw_sin[i] = a.sin;
+    yaw_cos[i] = a.cos;
+  }
+}
+
 /*! sum += (weight d) d^T. */
 template <int N>
 inline void addOuter(double weight, const double (&d)[N], double (&sum)[N][N]) {
@@ -26,7 +47,7 @@ void ParticleSet::resize(int count) {
   weight.assign(count, count > 0 ? 1.0 / count : 0.0);
   for (auto& s : scratch_) s.assign(count, 0.0);
   candidate_weight_.assign(count, 0.0);
-  for (auto* v : {&velocity_x_, &velocity_y_, &velocity_z_}) v->assign(count, 0.0);
+  for (auto* v : {&velocity_x_, &velocity_y_, &velocity_z_, &yaw_sin_, &yaw_cos_}) v->assign(count, 0.0);
   picks_.assign(count, 0);
 }
 
@@ -123,19 +144,15 @@ CloudMoments ParticleSet::moments(double mode_radius_m) const {
       for (double& v : w) v /= mass;
     }
   }
-  // One pass for the trigonometry: the velocity of each particle, and the yaw on the circle.
+  velocitiesAndHeadings(n, speed.data(), climb.data(), track.data(), yaw.data(), velocity_x_.data(),
+                        velocity_y_.data(), velocity_z_.data(), yaw_sin_.data(), yaw_cos_.data());
   // Sums in scalars, not Eigen temporaries (each cost a store-forwarding stall).
   double sin_sum = 0.0, cos_sum = 0.0;
   double position[3] = {}, offset[2] = {}, velocity[3] = {};
   for (int i = 0; i < n; ++i) {
     if (w[i] == 0.0) continue;
-    const SinCos c = fastSinCos(climb[i]), t = fastSinCos(track[i]), a = fastSinCos(yaw[i]);
-    const double s = speed[i];
-    velocity_x_[i] = s * c.cos * t.cos;
-    velocity_y_[i] = s * c.cos * t.sin;
-    velocity_z_[i] = s * c.sin;
-    sin_sum += w[i] * a.sin;
-    cos_sum += w[i] * a.cos;
+    sin_sum += w[i] * yaw_sin_[i];
+    cos_sum += w[i] * yaw_cos_[i];
     position[0] += w[i] * x[i];
     position[1] += w[i] * y[i];
     position[2] += w[i] * z[i];

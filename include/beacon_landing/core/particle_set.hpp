@@ -82,7 +82,7 @@ class ParticleSet {
 
   static constexpr int kStateFields = 9;
   mutable std::vector<double> candidate_weight_;
-  mutable std::vector<double> velocity_x_, velocity_y_, velocity_z_;  // scratch of moments()
+  mutable std::vector<double> velocity_x_, velocity_y_, velocity_z_, yaw_sin_, yaw_cos_;  // scratch of moments()
   std::vector<double> scratch_[kStateFields];
   std::vector<int> picks_;
 };
