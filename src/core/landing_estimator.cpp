@@ -302,14 +302,16 @@ class LandingEstimator::Impl {
     hypotheses_.generate(lights_.ideal, attitude.roll + cloud.attitude_offset.x(),
                          attitude.pitch + cloud.attitude_offset.y(), gate, beacons_, light_field_, lp,
                          &hypothesis_list_);
-    // Only hypotheses that explain the frame as well as a usable estimate would may seed
-    // particles: two stray lights (a glint, the sun) imply a pose too.
+    // Only hypotheses that explain the frame as well as a usable estimate would, where the prior
+    // allows it, may seed particles: two stray lights (a glint, the sun) imply a pose too. The
+    // prior is asked first: it costs no projection of the beacons.
     hypothesis_list_.erase(std::remove_if(hypothesis_list_.begin(), hypothesis_list_.end(),
                                           [&](const PoseHypothesis& h) {
+                                            if (!withinPrior(h.position)) return true;
                                             const BeaconMatch m = beacons_.match(
                                                 light_field_, h.position, h.yaw, cloud.attitude_offset,
                                                 f.match_radius_px);
-                                            return !isUsable(m) || !withinPrior(h.position);
+                                            return !isUsable(m);
                                           }),
                            hypothesis_list_.end());
     if (hypothesis_list_.empty()) return;
