@@ -19,37 +19,89 @@ constexpr int kNeighbourBlocks = 3;
 constexpr double kStdFloor = 1.0 / 1024.0;
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "pass 2 reads its peak flags as little-endian words");
 
-/*! Median of nine by the classic 19-exchange network (Paeth): branch-free, several times
- *  cheaper than nth_element on a run of nine. */
-float median9(float* p) {
-  auto sort2 = [p](int a, int b) {
-    const float lo = std::min(p[a], p[b]), hi = std::max(p[a], p[b]);
-    p[a] = lo;
-    p[b] = hi;
+/*! Medians of nine, elementwise over nine rows of \p n values (row k at rows + k * n), by the
+ *  classic 19-exchange network (Paeth); afterwards row 4 holds the medians. An exchange is a
+ *  min and a max down two whole rows, so every step is one vectorised loop. */
+BEACON_LANDING_VECTOR_CLONES void median9Rows(float* rows, int n) {
+  auto sort2 = [rows, n](int a, int b) {
+    float* const ra = rows + static_cast<std::ptrdiff_t>(a) * n;
+    float* const rb = rows + static_cast<std::ptrdiff_t>(b) * n;
+    for (int i = 0; i < n; ++i) {
+      const float lo = std::min(ra[i], rb[i]), hi = std::max(ra[i], rb[i]);
+      ra[i] = lo;
+      rb[i] = hi;
+    }
   };
   sort2(1, 2); sort2(4, 5); sort2(7, 8); sort2(0, 1); sort2(3, 4); sort2(6, 7);
   sort2(1, 2); sort2(4, 5); sort2(7, 8); sort2(0, 3); sort2(5, 8); sort2(4, 7);
   sort2(3, 6); sort2(1, 4); sort2(2, 5); sort2(4, 7); sort2(4, 2); sort2(6, 4);
   sort2(4, 2);
-  return p[4];
 }
 
-/*! Accumulator wide enough for a block of pixels and their squares: 32 bits hold the squares of
- *  the largest block (window_px <= 512, so 170 x 170 pixels) of 8-bit data and let the compiler
- *  vectorise; 16-bit data needs 64. */
-template <typename Pixel>
-using BlockAccumulator = std::conditional_t<sizeof(Pixel) == 1, std::uint32_t, std::uint64_t>;
+/*! The 3x3 neighbourhoods of all bw x bh blocks as nine rows of bw * bh values (neighbour k of
+ *  block i at out[k * bw * bh + i]), clamped at the borders: the values are first copied into
+ *  \p padded, (bw + 2) x (bh + 2) with the border replicated, so that each neighbour row is a
+ *  run of plain copies. */
+void gatherNeighbours(const float* values, int bw, int bh, float* padded, float* out) {
+  const int pw = bw + 2;
+  for (int py = 0; py < bh + 2; ++py) {
+    const float* const source = values + static_cast<size_t>(std::clamp(py - 1, 0, bh - 1)) * bw;
+    float* const target = padded + static_cast<size_t>(py) * pw;
+    target[0] = source[0];
+    std::copy(source, source + bw, target + 1);
+    target[bw + 1] = source[bw - 1];
+  }
+  const size_t blocks = static_cast<size_t>(bw) * bh;
+  int k = 0;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx, ++k) {
+      for (int by = 0; by < bh; ++by) {
+        const float* const source = padded + static_cast<size_t>(by + 1 + dy) * pw + 1 + dx;
+        std::copy(source, source + bw, out + k * blocks + static_cast<size_t>(by) * bw);
+      }
+    }
+  }
+}
+
+/*! Mean and standard deviation, fractions of \p full_scale, of \p count blocks of \p pixels
+ *  pixels each from their sums and sums of squares. */
+BEACON_LANDING_VECTOR_CLONES void blockMoments(const double* sum, const double* sum_sq, int count, double pixels,
+                                               double full_scale, float* mean_out, float* std_out) {
+  for (int i = 0; i < count; ++i) {
+    const double mean = sum[i] / pixels;
+    const double var = std::max(0.0, sum_sq[i] / pixels - mean * mean);
+    mean_out[i] = static_cast<float>(mean / full_scale);
+    std_out[i] = static_cast<float>(std::sqrt(var) / full_scale);
+  }
+}
+
+/*! Each block's detection threshold, in pixel units: k robust standard deviations (floored) but
+ *  at least the contrast floor above the robust mean, at most full scale. */
+BEACON_LANDING_VECTOR_CLONES void blockThresholds(const float* robust_mean, const float* median_std, int count,
+                                                  const DetectorConfig& config, double full_scale,
+                                                  float* robust_std, float* threshold) {
+  const float std_floor = static_cast<float>(kStdFloor);
+  const double k_sigma = config.k_sigma, min_contrast = config.min_contrast;
+  for (int i = 0; i < count; ++i) {
+    robust_std[i] = std::max(median_std[i], std_floor);
+    const double margin = std::max(k_sigma * robust_std[i], min_contrast);
+    threshold[i] = static_cast<float>(std::min(full_scale, (robust_mean[i] + margin) * full_scale));
+  }
+}
 
 /*! Pass 1's inner loop: one image row added to the column sums, squares, maxima and saturated
- *  counts of its block row. */
-template <typename Pixel, typename Accumulator>
+ *  counts of its block row. A pixel's square is taken in the narrow type (an 8-bit square fits
+ *  16 bits), which vectorises to a plain multiply instead of a widening one. */
+template <typename Pixel, typename Columns>
 BEACON_LANDING_VECTOR_CLONES void addRowToColumns(const Pixel* row, int width, Pixel saturated_value,
-                                                  Accumulator* sum, Accumulator* sum_sq, Pixel* max,
-                                                  std::uint32_t* saturated) {
+                                                  typename Columns::Square* sum,
+                                                  typename Columns::SquareSum* sum_sq, Pixel* max,
+                                                  std::uint8_t* saturated) {
+  using Square = typename Columns::Square;
   for (int x = 0; x < width; ++x) {
-    const Accumulator v = row[x];
+    const Square v = row[x];
     sum[x] += v;
-    sum_sq[x] += v * v;
+    sum_sq[x] += static_cast<Square>(v * v);
     max[x] = std::max(max[x], row[x]);
     saturated[x] += row[x] >= saturated_value;
   }
@@ -83,6 +135,8 @@ void BeaconDetector::reserve(int width, int height) {
   block_sum_.resize(blocks);
   block_sum_sq_.resize(blocks);
   block_max_.resize(blocks);
+  neighbour_rows_.resize(9 * blocks);
+  padded_blocks_.resize(static_cast<size_t>((width + block - 1) / block + 2) * ((height + block - 1) / block + 2));
   columns8_.resize(width);
   columns16_.resize(width);
   peak_flags_.resize(static_cast<size_t>(width) + 8);
@@ -92,8 +146,11 @@ void BeaconDetector::reserve(int width, int height) {
   // Never more than the frame holds: the product of the largest blob and detection counts that
   // validate() accepts would be 64 GB (found by test/fuzz/fuzz_detector).
   const size_t blob = static_cast<size_t>(config_.max_blob_area_px);
-  region_stack_.reserve(std::min(blob, pixels) * 4 + 16);
-  visited_list_.reserve(std::min(blob * config_.max_detections * 4, pixels) + 64);
+  // Sized, not reserved: pass 3 writes one entry past each list's end before it knows whether the
+  // entry counts. A region pops at most max_blob_area_px pixels and pushes at most four each; a
+  // pixel is visited at most once a frame.
+  region_stack_.resize(std::min(blob, pixels) * 4 + 16);
+  visited_list_.resize(pixels + 1);
 }
 
 void BeaconDetector::detect(const GreyImageView& image, std::vector<Detection>* detections) {
@@ -123,22 +180,23 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
   // Pass 1: per-block sums, maxima and the saturated pixel count for exposure control. Each
   // block row is first summed down the columns, whole image rows at a time (one vectorised loop
   // with no block structure), then across each block's columns.
-  using Accumulator = BlockAccumulator<Pixel>;
-  ColumnScratch<Accumulator, Pixel>& columns = [this]() -> ColumnScratch<Accumulator, Pixel>& {
+  using Columns = ColumnScratch<Pixel>;
+  using Accumulator = typename Columns::SquareSum;
+  Columns& columns = [this]() -> Columns& {
     if constexpr (sizeof(Pixel) == 1) return columns8_; else return columns16_;
   }();
-  Accumulator* const col_sum = columns.sum.data();
+  typename Columns::Square* const col_sum = columns.sum.data();
   Accumulator* const col_sum_sq = columns.sum_sq.data();
   Pixel* const col_max = columns.max.data();
-  std::uint32_t* const col_saturated = columns.saturated.data();
+  std::uint8_t* const col_saturated = columns.saturated.data();
   int saturated = 0;
   for (int by = 0; by < bh; ++by) {
-    std::fill(col_sum, col_sum + w, Accumulator{0});
+    std::fill(col_sum, col_sum + w, 0);
     std::fill(col_sum_sq, col_sum_sq + w, Accumulator{0});
     std::fill(col_max, col_max + w, Pixel{0});
-    std::fill(col_saturated, col_saturated + w, 0u);
+    std::fill(col_saturated, col_saturated + w, 0);
     for (int y = by * block; y < std::min(h, (by + 1) * block); ++y)
-      addRowToColumns(row(y), w, saturated_value, col_sum, col_sum_sq, col_max, col_saturated);
+      addRowToColumns<Pixel, Columns>(row(y), w, saturated_value, col_sum, col_sum_sq, col_max, col_saturated);
     for (int bx = 0; bx < bw; ++bx) {
       const int x_end = std::min(w, (bx + 1) * block);
       Accumulator s = 0, s2 = 0;
@@ -147,7 +205,7 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
         s += col_sum[x];
         s2 += col_sum_sq[x];
         m = std::max(m, col_max[x]);
-        saturated += static_cast<int>(col_saturated[x]);
+        saturated += col_saturated[x];
       }
       const size_t i = static_cast<size_t>(by) * bw + bx;
       block_sum_[i] = static_cast<double>(s);
@@ -157,37 +215,24 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
   }
   saturation_.saturated_pixels = saturated;
   for (int by = 0; by < bh; ++by) {
-    const int rows = std::min(h, (by + 1) * block) - by * block;
-    for (int bx = 0; bx < bw; ++bx) {
-      const int cols = std::min(w, (bx + 1) * block) - bx * block;
-      const size_t i = static_cast<size_t>(by) * bw + bx;
-      const double n = static_cast<double>(rows) * cols;
-      const double mean = block_sum_[i] / n;
-      const double var = std::max(0.0, block_sum_sq_[i] / n - mean * mean);
-      block_mean_[i] = static_cast<float>(mean / full_scale);
-      block_std_[i] = static_cast<float>(std::sqrt(var) / full_scale);
-    }
+    const size_t first = static_cast<size_t>(by) * bw;
+    const double rows = std::min(h, (by + 1) * block) - by * block;
+    const int last_cols = w - (bw - 1) * block;  // the last block column may be narrower
+    blockMoments(&block_sum_[first], &block_sum_sq_[first], bw - 1, rows * block, full_scale, &block_mean_[first],
+                 &block_std_[first]);
+    blockMoments(&block_sum_[first + bw - 1], &block_sum_sq_[first + bw - 1], 1, rows * last_cols, full_scale,
+                 &block_mean_[first + bw - 1], &block_std_[first + bw - 1]);
   }
   // Robust neighbourhood statistics and the per-block detection threshold.
-  for (int by = 0; by < bh; ++by) {
-    for (int bx = 0; bx < bw; ++bx) {
-      float means[9], stds[9];
-      int k = 0;
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = std::clamp(bx + dx, 0, bw - 1), ny = std::clamp(by + dy, 0, bh - 1);
-          means[k] = block_mean_[static_cast<size_t>(ny) * bw + nx];
-          stds[k] = block_std_[static_cast<size_t>(ny) * bw + nx];
-          ++k;
-        }
-      }
-      const size_t i = static_cast<size_t>(by) * bw + bx;
-      robust_mean_[i] = median9(means);
-      robust_std_[i] = std::max(median9(stds), static_cast<float>(kStdFloor));
-      const double margin = std::max(config_.k_sigma * robust_std_[i], config_.min_contrast);
-      block_threshold_[i] = static_cast<float>(std::min(full_scale, (robust_mean_[i] + margin) * full_scale));
-    }
-  }
+  const int blocks = bw * bh;
+  float* const neighbours = neighbour_rows_.data();
+  gatherNeighbours(block_mean_.data(), bw, bh, padded_blocks_.data(), neighbours);
+  median9Rows(neighbours, blocks);
+  std::copy(neighbours + 4 * blocks, neighbours + 5 * blocks, robust_mean_.begin());
+  gatherNeighbours(block_std_.data(), bw, bh, padded_blocks_.data(), neighbours);
+  median9Rows(neighbours, blocks);
+  blockThresholds(robust_mean_.data(), neighbours + 4 * blocks, blocks, config_, full_scale, robust_std_.data(),
+                  block_threshold_.data());
 
   // Pass 2: local maxima above the threshold. Blocks whose maximum is below it are skipped
   // without a second look at their pixels; raster order is kept, so ties keep their winner.
@@ -240,14 +285,16 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
           // A light spreads over its neighbours (a PSF is wider than a pixel); a lone hot pixel
           // or a noise spike does not.
           const double excess = r[x] - background;
+          const Candidate c{static_cast<float>(excess / full_scale), x, y};
+          const bool full = candidates_.size() >= keep;
+          if (full && !(c.amplitude > candidates_.front().amplitude)) continue;  // weaker than all kept
           const double support = (up[x] - background) + (down[x] - background) + (r[x - 1] - background) +
                                  (r[x + 1] - background);
           if (support < config_.min_support * excess) continue;
-          const Candidate c{static_cast<float>(excess / full_scale), x, y};
-          if (candidates_.size() < keep) {
+          if (!full) {
             candidates_.push_back(c);
             std::push_heap(candidates_.begin(), candidates_.end(), weaker);
-          } else if (c.amplitude > candidates_.front().amplitude) {
+          } else {
             std::pop_heap(candidates_.begin(), candidates_.end(), weaker);
             candidates_.back() = c;
             std::push_heap(candidates_.begin(), candidates_.end(), weaker);
@@ -261,7 +308,7 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
 
   // Pass 3: centroid region of each candidate, strongest first; a candidate inside an earlier
   // one's region, or too close to an accepted light, is the same light.
-  visited_list_.clear();
+  size_t visited_count = 0;
   const double min_sep_sq = config_.min_separation_px * config_.min_separation_px;
   for (const Candidate& c : candidates_) {
     if (static_cast<int>(detections->size()) >= config_.max_detections) break;
@@ -275,29 +322,34 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
     double sum_w = 0.0, sum_wx = 0.0, sum_wy = 0.0;
     int area = 0;
     bool saturated_blob = false;
-    region_stack_.clear();
-    region_stack_.push_back(PixelXY{c.x, c.y});
+    size_t stack_size = 0;
+    region_stack_[stack_size++] = PixelXY{c.x, c.y};
     region_visited_[seed] = 1;
-    visited_list_.push_back(static_cast<int>(seed));
-    while (!region_stack_.empty() && area < config_.max_blob_area_px) {
-      const int px = region_stack_.back().x, py = region_stack_.back().y;
-      region_stack_.pop_back();
-      const double v = row(py)[px];
-      const double weight_v = v - background;
+    visited_list_[visited_count++] = static_cast<std::uint32_t>(seed);
+    // The flood fill is branch-free per neighbour (whether it joins the region is unpredictable):
+    // a neighbour beyond the border is clamped onto the pixel itself, which is already visited,
+    // and the stacks' tops advance by whether it joined.
+    while (stack_size > 0 && area < config_.max_blob_area_px) {
+      const PixelXY p = region_stack_[--stack_size];
+      const Pixel value = row(p.y)[p.x];
+      const double weight_v = static_cast<double>(value) - background;
       sum_w += weight_v;
-      sum_wx += weight_v * px;
-      sum_wy += weight_v * py;
-      saturated_blob |= (row(py)[px] >= saturated_value);
+      sum_wx += weight_v * p.x;
+      sum_wy += weight_v * p.y;
+      saturated_blob |= (value >= saturated_value);
       ++area;
-      const int nx[4] = {px - 1, px + 1, px, px};
-      const int ny[4] = {py, py, py - 1, py + 1};
-      for (int k = 0; k < 4; ++k) {
-        if (nx[k] < 0 || ny[k] < 0 || nx[k] >= w || ny[k] >= h) continue;
-        const size_t n_idx = static_cast<size_t>(ny[k]) * w + nx[k];
-        if (region_visited_[n_idx] || row(ny[k])[nx[k]] < region_floor) continue;
-        region_visited_[n_idx] = 1;
-        visited_list_.push_back(static_cast<int>(n_idx));
-        region_stack_.push_back(PixelXY{nx[k], ny[k]});
+      const PixelXY neighbours[4] = {{std::max(p.x - 1, 0), p.y},
+                                     {std::min(p.x + 1, w - 1), p.y},
+                                     {p.x, std::max(p.y - 1, 0)},
+                                     {p.x, std::min(p.y + 1, h - 1)}};
+      for (const PixelXY& n : neighbours) {
+        const size_t n_idx = static_cast<size_t>(n.y) * w + n.x;
+        const bool joins = (region_visited_[n_idx] == 0) & (static_cast<double>(row(n.y)[n.x]) >= region_floor);
+        region_visited_[n_idx] |= static_cast<std::uint8_t>(joins);
+        visited_list_[visited_count] = static_cast<std::uint32_t>(n_idx);
+        visited_count += joins;
+        region_stack_[stack_size] = n;
+        stack_size += joins;
       }
     }
     // A small region's centroid is refined over its 5x5 surroundings: the half-maximum region of
@@ -336,7 +388,7 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
     detections->push_back(d);
   }
   // Leave the visited mask clean for the next frame at the cost of what was touched.
-  for (int idx : visited_list_) region_visited_[static_cast<size_t>(idx)] = 0;
+  for (size_t i = 0; i < visited_count; ++i) region_visited_[visited_list_[i]] = 0;
 }
 
 template void BeaconDetector::detectTyped<std::uint8_t>(const GreyImageView&, std::vector<Detection>*);

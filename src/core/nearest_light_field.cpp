@@ -12,29 +12,40 @@ namespace {
 // build than they save per query.
 constexpr double kCellsPerCap = 4.0;
 constexpr double kMinCellPx = 4.0;
+// The cells a light can reach in each direction: ceil(cap / cell) + 1, cap / cell <= kCellsPerCap
+// (one more for its rounding).
+constexpr int kMaxReach = static_cast<int>(kCellsPerCap) + 2;
 // A query point may sit this far outside its fine cell by rounding of the cell arithmetic; the
 // sole-light test allows for it.
 constexpr double kFineMarginPx = 1e-6;
 
+/*! Along one axis, squared distances from a coordinate to the nearest and the farthest point of
+ *  an interval: a rectangle's squared distances are the sums of its two axes'. */
+inline void intervalDistancesSq(double p, double lo, double hi, double* near_sq, double* far_sq) {
+  const double near = std::max(std::max(lo - p, 0.0), p - hi);
+  const double far = std::max(std::abs(p - lo), std::abs(p - hi));
+  *near_sq = near * near;
+  *far_sq = far * far;
+}
+
 /*! Squared distances from a point to the nearest and the farthest point of a rectangle. */
 inline void rectangleDistances(double px, double py, double x_lo, double y_lo, double x_hi, double y_hi,
                                double* near_sq, double* far_sq) {
-  const double near_dx = std::max(std::max(x_lo - px, 0.0), px - x_hi);
-  const double near_dy = std::max(std::max(y_lo - py, 0.0), py - y_hi);
-  const double far_dx = std::max(std::abs(px - x_lo), std::abs(px - x_hi));
-  const double far_dy = std::max(std::abs(py - y_lo), std::abs(py - y_hi));
-  *near_sq = near_dx * near_dx + near_dy * near_dy;
-  *far_sq = far_dx * far_dx + far_dy * far_dy;
+  double near_x_sq, far_x_sq, near_y_sq, far_y_sq;
+  intervalDistancesSq(px, x_lo, x_hi, &near_x_sq, &far_x_sq);
+  intervalDistancesSq(py, y_lo, y_hi, &near_y_sq, &far_y_sq);
+  *near_sq = near_x_sq + near_y_sq;
+  *far_sq = far_x_sq + far_y_sq;
 }
 }  // namespace
 
 void NearestLightField::reserve(size_t max_lights) {
-  // A light is a candidate of at most (2 reach + 1)^2 cells, reach = ceil(cap / cell) + 1, and
-  // cap / cell never exceeds kCellsPerCap; every block holds at least one of them.
-  const size_t side = 2 * (static_cast<size_t>(std::ceil(kCellsPerCap)) + 1) + 1;
+  // A light is a candidate of at most (2 reach + 1)^2 cells; every block holds at least one of
+  // them.
+  const size_t side = 2 * static_cast<size_t>(kMaxReach) + 1;
   const size_t max_candidates = max_lights * side * side;
   lights_.reserve(max_lights);
-  candidates_.reserve(max_candidates);
+  if (candidates_.size() < max_candidates) candidates_.resize(max_candidates);
   blocks_.reserve(max_candidates);
 }
 
@@ -63,28 +74,51 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
   bound_sq_.assign(cells, cap_sq_);
 
   // One geometric pass. The cells a light can be nearest to lie within the cap of it; the
-  // nearest light of every point of a cell is no farther than the best "farthest corner".
-  const int reach = static_cast<int>(std::ceil(cap_ / cell_)) + 1;
-  candidates_.clear();
+  // nearest light of every point of a cell is no farther than the best "farthest corner". The
+  // squared distances to a cell's rectangle are sums of a column's and a row's part, each worked
+  // out once per light.
+  const int reach = std::min(kMaxReach, static_cast<int>(std::ceil(cap_ / cell_)) + 1);
+  double near_x_sq[2 * kMaxReach + 1], far_x_sq[2 * kMaxReach + 1];
+  double* const bound = bound_sq_.data();
+  // Written through a pointer, field by field: push_back assembled each candidate on the stack
+  // and copied it in one wide load, which stalled on the narrower stores (a third of build()).
+  reserve(lights_.size());
+  Candidate* const candidates = candidates_.data();
+  const double cap_sq = cap_sq_;
+  size_t candidate_count = 0;
   for (size_t i = 0; i < lights_.size(); ++i) {
     const Eigen::Vector2d& p = lights_[i];
     const int cx = static_cast<int>(std::floor((p.x() - u0_) * inv_cell_));
     const int cy = static_cast<int>(std::floor((p.y() - v0_) * inv_cell_));
+    const int gx_begin = std::max(0, cx - reach), gx_end = std::min(cols_ - 1, cx + reach) + 1;
+    for (int gx = gx_begin; gx < gx_end; ++gx) {
+      const double x_lo = u0_ + gx * cell_;
+      intervalDistancesSq(p.x(), x_lo, x_lo + cell_, &near_x_sq[gx - gx_begin], &far_x_sq[gx - gx_begin]);
+    }
     for (int gy = std::max(0, cy - reach); gy <= std::min(rows_ - 1, cy + reach); ++gy) {
-      for (int gx = std::max(0, cx - reach); gx <= std::min(cols_ - 1, cx + reach); ++gx) {
-        const double x_lo = u0_ + gx * cell_, y_lo = v0_ + gy * cell_;
-        double near_sq, far_sq;
-        rectangleDistances(p.x(), p.y(), x_lo, y_lo, x_lo + cell_, y_lo + cell_, &near_sq, &far_sq);
+      const double y_lo = v0_ + gy * cell_;
+      double near_y_sq, far_y_sq;
+      intervalDistancesSq(p.y(), y_lo, y_lo + cell_, &near_y_sq, &far_y_sq);
+      for (int gx = gx_begin; gx < gx_end; ++gx) {
+        const double near_sq = near_x_sq[gx - gx_begin] + near_y_sq;
+        const double far_sq = far_x_sq[gx - gx_begin] + far_y_sq;
         const int cell = gy * cols_ + gx;
-        bound_sq_[static_cast<size_t>(cell)] = std::min(bound_sq_[static_cast<size_t>(cell)], far_sq);
-        if (near_sq < cap_sq_) candidates_.push_back(Candidate{cell, static_cast<int>(i), near_sq});
+        bound[cell] = std::min(bound[cell], far_sq);
+        if (near_sq < cap_sq) {
+          Candidate& c = candidates[candidate_count++];
+          c.cell = cell;
+          c.light = static_cast<int>(i);
+          c.near_sq = near_sq;
+        }
       }
     }
   }
   // A light whose nearest point of the cell is beyond that bound can never be the nearest.
   auto relevant = [&](const Candidate& c) { return c.near_sq <= bound_sq_[static_cast<size_t>(c.cell)]; };
   fill_count_.assign(cells, 0);
-  for (const Candidate& c : candidates_) fill_count_[static_cast<size_t>(c.cell)] += relevant(c);
+  const Candidate* const candidates_end = candidates + candidate_count;
+  for (const Candidate* c = candidates; c < candidates_end; ++c)
+    fill_count_[static_cast<size_t>(c->cell)] += relevant(*c);
   block_start_.assign(cells + 1, 0);
   for (size_t c = 0; c < cells; ++c)
     block_start_[c + 1] = block_start_[c] + (fill_count_[c] + kBlockLights - 1) / kBlockLights;
@@ -100,7 +134,8 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
   // Insertion in light order, nearest to the cell first: a query stops at the first light that
   // cannot beat the best so far. Lists are short, the insertion is stable, nothing allocates.
   std::fill(fill_count_.begin(), fill_count_.end(), 0);
-  for (const Candidate& c : candidates_) {
+  for (const Candidate* candidate = candidates; candidate < candidates_end; ++candidate) {
+    const Candidate& c = *candidate;
     if (!relevant(c)) continue;
     LightBlock* list = blocks_.data() + block_start_[static_cast<size_t>(c.cell)];
     int hole = fill_count_[static_cast<size_t>(c.cell)]++;

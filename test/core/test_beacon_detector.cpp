@@ -126,3 +126,76 @@ TEST(BeaconDetector, CapKeepsTheStrongest) {
     EXPECT_NEAR(found[i].peak, 250.0 / 255.0, 1e-6);  // strongest first
   }
 }
+
+TEST(BeaconDetector, CountsEverySaturatedPixel) {
+  // Discs across block borders, in 8-bit and in 12-bit data whose container holds values above
+  // the significant bits' full scale (counted as saturated too).
+  cv::Mat image8(512, 640, CV_8U, cv::Scalar(30));
+  cv::circle(image8, cv::Point(16, 16), 9, cv::Scalar(255), cv::FILLED);
+  cv::circle(image8, cv::Point(330, 207), 5, cv::Scalar(255), cv::FILLED);
+  cv::circle(image8, cv::Point(639, 511), 7, cv::Scalar(255), cv::FILLED);
+  BeaconDetector detector{DetectorConfig()};
+  std::vector<Detection> found;
+  detector.detect(view(image8), &found);
+  EXPECT_EQ(detector.saturation().saturated_pixels, cv::countNonZero(image8 >= 255));
+
+  cv::Mat image12(512, 640, CV_16U, cv::Scalar(300));
+  cv::circle(image12, cv::Point(100, 90), 6, cv::Scalar(4095), cv::FILLED);
+  cv::circle(image12, cv::Point(500, 400), 4, cv::Scalar(4600), cv::FILLED);
+  DetectorConfig config;
+  config.significant_bits = 12;
+  BeaconDetector detector12(config);
+  detector12.detect(view(image12), &found);
+  EXPECT_EQ(detector12.saturation().saturated_pixels, cv::countNonZero(image12 >= 4095));
+  EXPECT_GT(detector12.saturation().saturated_pixels, 100);
+}
+
+TEST(BeaconDetector, FindsLightsCutByTheFrameBorder) {
+  // The centroid region grows up to the border and stops there; its centroid is that of the
+  // visible part. (A plateau cut by the top or the left border is not found: its first pixel in
+  // raster order, the one the plateau rule keeps, lies on the border, which pass 2 skips.)
+  cv::Mat image(512, 640, CV_8U, cv::Scalar(30));
+  cv::circle(image, cv::Point(639, 511), 6, cv::Scalar(255), cv::FILLED);
+  cv::circle(image, cv::Point(639, 300), 5, cv::Scalar(255), cv::FILLED);
+  cv::circle(image, cv::Point(320, 511), 5, cv::Scalar(255), cv::FILLED);
+  // Across the left border from the light on the right one, a row further on in memory: a region
+  // that ran off the end of a row would come back in here.
+  cv::circle(image, cv::Point(0, 301), 5, cv::Scalar(255), cv::FILLED);
+  BeaconDetector detector{DetectorConfig()};
+  std::vector<Detection> found;
+  detector.detect(view(image), &found);
+  ASSERT_EQ(found.size(), 3u);
+  for (const cv::Point expected : {cv::Point(639, 511), cv::Point(639, 300), cv::Point(320, 511)}) {
+    cv::Mat visible = cv::Mat::zeros(image.size(), CV_8U);
+    cv::circle(visible, expected, expected.y == 511 && expected.x == 639 ? 6 : 5, cv::Scalar(1), cv::FILLED);
+    const cv::Moments m = cv::moments(visible, true);
+    const double u = m.m10 / m.m00, v = m.m01 / m.m00;
+    double best = 1e9;
+    int area = 0;
+    for (const Detection& d : found) {
+      if (std::hypot(d.u - u, d.v - v) < best) {
+        best = std::hypot(d.u - u, d.v - v);
+        area = d.area_px;
+      }
+    }
+    EXPECT_LT(best, 0.05) << "light at " << expected;
+    EXPECT_EQ(area, cv::countNonZero(visible)) << "light at " << expected;
+  }
+}
+
+TEST(BeaconDetector, LargestWindowOnABrightFrame) {
+  // Blocks of 170 x 170 bright pixels: the narrow column sums of pass 1 must still hold them.
+  const auto truth = grid();
+  for (const int depth : {CV_8U, CV_16U}) {
+    std::mt19937 rng(5);
+    cv::Mat image = spots(truth, 0.15, 0.9, 0.003, &rng, depth);
+    image += depth == CV_8U ? cv::Scalar(170) : cv::Scalar(44000);  // background near 0.8 of full scale
+    DetectorConfig config;
+    config.window_px = 512;
+    BeaconDetector detector(config);
+    std::vector<Detection> found;
+    detector.detect(view(image), &found);
+    EXPECT_EQ(found.size(), truth.size()) << "depth " << depth;
+    expectFound(found, truth, 0.15);
+  }
+}

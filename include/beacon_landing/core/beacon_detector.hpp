@@ -9,6 +9,7 @@
  */
 
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "beacon_landing/core/estimator_config.hpp"
@@ -54,12 +55,19 @@ class BeaconDetector {
   std::vector<float> block_mean_, block_std_, block_threshold_, robust_mean_, robust_std_;
   std::vector<double> block_sum_, block_sum_sq_;
   std::vector<std::uint16_t> block_max_;
-  /*! Per image column, pass 1's sums, maximum and saturated count down one block row. */
-  template <typename Accumulator, typename Pixel>
+  std::vector<float> neighbour_rows_;  // the nine neighbours of every block, nine rows
+  std::vector<float> padded_blocks_;   // one block statistic with its border replicated
+  /*! Per image column, pass 1's sums, squares, maximum and saturated count down one block row.
+   *  A block has at most 170 rows (window_px <= 512): the sum of 8-bit pixels fits 16 bits and
+   *  that of their squares 32 (16-bit pixels need twice as many), the count 8. */
+  template <typename Pixel>
   struct ColumnScratch {
-    std::vector<Accumulator> sum, sum_sq;
+    using Square = std::conditional_t<sizeof(Pixel) == 1, std::uint16_t, std::uint32_t>;  // also the column sum
+    using SquareSum = std::conditional_t<sizeof(Pixel) == 1, std::uint32_t, std::uint64_t>;
+    std::vector<Square> sum;
+    std::vector<SquareSum> sum_sq;
     std::vector<Pixel> max;
-    std::vector<std::uint32_t> saturated;
+    std::vector<std::uint8_t> saturated;
     std::vector<Pixel> level;  // pass 2: per column, the lowest value that reaches its block's threshold
     void resize(int width) {
       const size_t n = static_cast<size_t>(width);
@@ -70,8 +78,8 @@ class BeaconDetector {
       level.resize(n);
     }
   };
-  ColumnScratch<std::uint32_t, std::uint8_t> columns8_;
-  ColumnScratch<std::uint64_t, std::uint16_t> columns16_;
+  ColumnScratch<std::uint8_t> columns8_;
+  ColumnScratch<std::uint16_t> columns16_;
   std::vector<std::uint8_t> peak_flags_;  // pass 2: local-maximum flags of a run, per column (+8 padding)
   struct ColumnRun {
     int begin, end;
@@ -86,7 +94,7 @@ class BeaconDetector {
     int x, y;
   };
   std::vector<PixelXY> region_stack_;  // coordinates, not indices: no division per pixel
-  std::vector<int> visited_list_;
+  std::vector<std::uint32_t> visited_list_;  // pixel indices (frames below 2^32 pixels)
   std::vector<std::uint8_t> region_visited_;
 };
 

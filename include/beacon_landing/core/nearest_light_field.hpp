@@ -142,7 +142,7 @@ class NearestLightField {
     int cell, light;
     double near_sq;
   };
-  std::vector<Candidate> candidates_;
+  std::vector<Candidate> candidates_;  // sized for the most lights seen; build() counts the ones in use
   static constexpr int kBlockLights = 4;
   /*! Four consecutive lights of a cell's list (the lights that can be nearest somewhere in the
    *  cell, nearest to the cell first), coordinates side by side so that a query takes their
