@@ -19,6 +19,10 @@ constexpr int kNeighbourBlocks = 3;
 constexpr double kStdFloor = 1.0 / 1024.0;
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "pass 2 reads its peak flags as little-endian words");
 
+/*! Candidates pass 2 keeps for pass 3: four per detection wanted, for the ones that turn out to
+ *  be parts of a stronger light. */
+size_t candidatesKept(const DetectorConfig& config) { return static_cast<size_t>(config.max_detections) * 4; }
+
 /*! Medians of nine, elementwise over nine rows of \p n values (row k at rows + k * n), by the
  *  classic 19-exchange network (Paeth); afterwards row 4 holds the medians. An exchange is a
  *  min and a max down two whole rows, so every step is one vectorised loop. */
@@ -123,7 +127,7 @@ BEACON_LANDING_VECTOR_CLONES void flagPeaks(const Pixel* up, const Pixel* row, c
 }  // namespace
 
 BeaconDetector::BeaconDetector(const DetectorConfig& config) : config_(config) {
-  candidates_.reserve(static_cast<size_t>(config_.max_detections) * 4);
+  candidates_.reserve(candidatesKept(config_));
 }
 
 void BeaconDetector::reserve(int width, int height) {
@@ -147,10 +151,10 @@ void BeaconDetector::reserve(int width, int height) {
   // validate() accepts would be 64 GB (found by test/fuzz/fuzz_detector).
   const size_t blob = static_cast<size_t>(config_.max_blob_area_px);
   // Sized, not reserved: pass 3 writes one entry past each list's end before it knows whether the
-  // entry counts. A region pops at most max_blob_area_px pixels and pushes at most four each; a
-  // pixel is visited at most once a frame.
+  // entry counts. A region pops at most max_blob_area_px pixels and pushes at most four each (so
+  // marks at most 3 blob + 2 visited), and a pixel is visited at most once a frame.
   region_stack_.resize(std::min(blob, pixels) * 4 + 16);
-  visited_list_.resize(pixels + 1);
+  visited_list_.resize(std::min(candidatesKept(config_) * (3 * blob + 2), pixels) + 1);
 }
 
 void BeaconDetector::detect(const GreyImageView& image, std::vector<Detection>* detections) {
@@ -239,7 +243,7 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
   // Within a block the local-maximum test is branch-free over a run (vectorised), so clutter
   // costs a branch per maximum, not per bright pixel. A bounded min-heap keeps the strongest,
   // so ten thousand speckles cost a comparison each, not a growing list.
-  const size_t keep = static_cast<size_t>(config_.max_detections) * 4;
+  const size_t keep = candidatesKept(config_);
   candidates_.clear();
   auto weaker = [](const Candidate& a, const Candidate& b) { return a.amplitude > b.amplitude; };
   std::uint8_t* const is_peak = peak_flags_.data();
