@@ -348,7 +348,8 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
                                      {p.x, std::min(p.y + 1, h - 1)}};
       for (const PixelXY& n : neighbours) {
         const size_t n_idx = static_cast<size_t>(n.y) * w + n.x;
-        const bool joins = (region_visited_[n_idx] == 0) & (static_cast<double>(row(n.y)[n.x]) >= region_floor);
+        const double neighbour_value = row(n.y)[n.x];
+        const bool joins = (region_visited_[n_idx] == 0) & (neighbour_value >= region_floor);
         region_visited_[n_idx] |= static_cast<std::uint8_t>(joins);
         visited_list_[visited_count] = static_cast<std::uint32_t>(n_idx);
         visited_count += joins;
