@@ -305,9 +305,10 @@ class LandingEstimator::Impl {
     // Only hypotheses that explain the frame as well as a usable estimate would, where the prior
     // allows it, may seed particles: two stray lights (a glint, the sun) imply a pose too. The
     // prior is asked first: it costs no projection of the beacons.
+    const PriorGate prior_gate = priorGate();
     hypothesis_list_.erase(std::remove_if(hypothesis_list_.begin(), hypothesis_list_.end(),
                                           [&](const PoseHypothesis& h) {
-                                            if (!withinPrior(h.position)) return true;
+                                            if (!prior_gate.admits(h.position)) return true;
                                             const BeaconMatch m = beacons_.match(
                                                 light_field_, h.position, h.yaw, cloud.attitude_offset,
                                                 f.match_radius_px);
@@ -427,14 +428,26 @@ class LandingEstimator::Impl {
     return m.matched >= f.min_matched_beacons && m.nearest_matched >= f.min_matched_ratio * m.nearest;
   }
 
-  /*! While initialising, whether \p position lies within filter/prior_gate_sigmas of the INS
-   *  prior carried forward; after a loss the prior says nothing any more. */
-  bool withinPrior(const Eigen::Vector3d& position) const {
-    if (state_ != EstimatorState::kInitializing) return true;
+  /*! While initialising, the horizontal box within filter/prior_gate_sigmas of the INS prior
+   *  carried forward, where a usable pose must lie; after a loss the prior says nothing any more
+   *  and the gate is open. Worked out once per frame, asked per pose. */
+  struct PriorGate {
+    bool open = true;
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero(), half_width = Eigen::Vector2d::Zero();
+    bool admits(const Eigen::Vector3d& position) const {
+      if (open) return true;
+      const Eigen::Vector2d offset = position.head<2>() - centre;
+      return std::abs(offset.x()) <= half_width.x() && std::abs(offset.y()) <= half_width.y();
+    }
+  };
+  PriorGate priorGate() const {
+    PriorGate gate;
+    if (state_ != EstimatorState::kInitializing) return gate;
     const PriorPose prior = prior_track_.now(config_.filter);
-    const Eigen::Vector2d offset = (position - prior.position).head<2>();
-    const double gate = config_.filter.prior_gate_sigmas;
-    return std::abs(offset.x()) <= gate * prior.sigma(0) && std::abs(offset.y()) <= gate * prior.sigma(1);
+    gate.open = false;
+    gate.centre = prior.position.head<2>();
+    gate.half_width = config_.filter.prior_gate_sigmas * prior.sigma.head<2>();
+    return gate;
   }
 
   void updateLifecycle(double stamp, const BeaconMatch& match, bool imu_timed_out) {
@@ -442,7 +455,7 @@ class LandingEstimator::Impl {
     reseeded_ = false;
     // A frame is usable when the estimate explains it, where the prior allows it, and the cloud
     // agrees on one place.
-    const bool explains = isUsable(match) && withinPrior(moments_.position);
+    const bool explains = isUsable(match) && priorGate().admits(moments_.position);
     const bool usable = !imu_timed_out && explains && moments_.mode_mass >= f.min_mode_mass;
     usable_streak_ = usable ? usable_streak_ + 1 : 0;
     if (usable) last_usable_stamp_ = stamp;

@@ -59,7 +59,7 @@ class BeaconDetector {
   std::vector<float> padded_blocks_;   // one block statistic with its border replicated
   /*! Per image column, pass 1's sums, squares, maximum and saturated count down one block row.
    *  A block has at most 170 rows (window_px <= 512): the sum of 8-bit pixels fits 16 bits and
-   *  that of their squares 32 (16-bit pixels need twice as many), the count 8. */
+   *  that of their squares 32 (16-bit pixels need twice as many), the saturated count 8. */
   template <typename Pixel>
   struct ColumnScratch {
     using Square = std::conditional_t<sizeof(Pixel) == 1, std::uint16_t, std::uint32_t>;  // also the column sum

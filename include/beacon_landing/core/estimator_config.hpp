@@ -33,8 +33,8 @@ struct FilterConfig {
   double acquisition_min_ess_ratio = 0.2;  // filter/acquisition_min_ess_ratio: tempering keeps ESS above this while acquiring
   double injection_ratio = 0.01;      // filter/injection_ratio: fraction of particles probing along the runway per frame
   double injection_span_m = 150.0;    // filter/injection_span_m: half-width of those probes' jumps
-  double injection_confirm_s = 3.0;
-  double refinement_injection_ratio = 0.02;  // filter/refinement_injection_ratio: fraction of particles drawn around the refined pose per frame   // filter/injection_confirm_s: probing goes on this long into TRACKING
+  double injection_confirm_s = 3.0;   // filter/injection_confirm_s: probing goes on this long into TRACKING
+  double refinement_injection_ratio = 0.02;  // filter/refinement_injection_ratio: fraction of particles drawn around the refined pose per frame
   double hypothesis_ratio = 0.2;      // filter/hypothesis_ratio: share of particles placed on two-light pose hypotheses while acquiring
   double roughening = 0.5;            // filter/roughening: jitter after resampling, fraction of spread * N^(-1/9)
   double yaw_noise_deg = 0.2;         // filter/yaw_noise_deg: per sqrt(second), added to the IMU yaw change
