@@ -439,7 +439,9 @@ BENCHMARK(BM_AprilTag)->Unit(benchmark::kMicrosecond)->UseManualTime();
 /*! Each iteration times one whole frame (3), the straightforward way on the same frame (4) and
  *  one AprilTag detection (5), back to back, and keeps the two ratios of that iteration. The
  *  medians of the per-iteration ratios hold even when the machine's speed changes during the
- *  run, which the ratio of separately measured medians does not. */
+ *  run, which the ratio of separately measured medians does not. Each one's median time is kept
+ *  too: here the whole frame starts with the caches that the other two have filled, and takes
+ *  longer than in (3). */
 void BM_InterleavedRatios(benchmark::State& state) {
   Replay& r = replay(640, 2000);
   const Recording& rec = recording(640);
@@ -451,7 +453,7 @@ void BM_InterleavedRatios(benchmark::State& state) {
   std::vector<double> log_weights;
   FastRandom rng(3);
   FrameResult result;
-  std::vector<double> to_straightforward, to_apriltag;
+  std::vector<double> to_straightforward, to_apriltag, whole_frame_us, straightforward_us, apriltag_us;
   for (auto _ : state) {
     const int frame = nextSteadyFrame(&r);
     const YawPitchRoll a = scatterAroundTruth(rec, frame, &rng, &particles);
@@ -467,6 +469,9 @@ void BM_InterleavedRatios(benchmark::State& state) {
     const double ours = seconds(t0, t1);
     to_straightforward.push_back(seconds(t1, t2) / ours);
     to_apriltag.push_back(seconds(t2, t3) / ours);
+    whole_frame_us.push_back(1e6 * ours);
+    straightforward_us.push_back(1e6 * seconds(t1, t2));
+    apriltag_us.push_back(1e6 * seconds(t2, t3));
     state.SetIterationTime(seconds(t0, t3));
   }
   auto median = [](std::vector<double>* v) {
@@ -476,6 +481,9 @@ void BM_InterleavedRatios(benchmark::State& state) {
   };
   state.counters["x_straightforward"] = median(&to_straightforward);
   state.counters["x_apriltag"] = median(&to_apriltag);
+  state.counters["whole_frame_us"] = median(&whole_frame_us);
+  state.counters["straightforward_us"] = median(&straightforward_us);
+  state.counters["apriltag_us"] = median(&apriltag_us);
   state.SetLabel("per iteration: (4)/(3) and (5)/(3), medians");
 }
 BENCHMARK(BM_InterleavedRatios)->Unit(benchmark::kMicrosecond)->UseManualTime();
@@ -563,9 +571,13 @@ class SummaryReporter : public benchmark::ConsoleReporter {
       chi = std::max(chi, cpu(key));
     }
     auto in = entries_.find("BM_InterleavedRatios/manual_time");
-    if (in != entries_.end() && in->second.counters.count("x_straightforward"))
+    if (in != entries_.end() && in->second.counters.count("x_straightforward")) {
+      const auto& c = in->second.counters;
       std::printf("interleaved, per iteration: whole frame %.1fx faster than the straightforward way, %.1fx than AprilTag (medians)\n",
-                  in->second.counters.at("x_straightforward"), in->second.counters.at("x_apriltag"));
+                  c.at("x_straightforward"), c.at("x_apriltag"));
+      std::printf("interleaved, medians: whole frame %.1f us, straightforward %.1f us, AprilTag %.1f us\n",
+                  c.at("whole_frame_us"), c.at("straightforward_us"), c.at("apriltag_us"));
+    }
     if (hi > 0) std::printf("detector under 10..10000 speckles: max/min = %.2fx wall, %.2fx cpu (issue: < 2x)\n", hi / lo, chi / clo);
     auto tr = entries_.find("BM_WholeFrame/640/2000/manual_time");
     if (tr != entries_.end() && tr->second.counters.count("tracking"))

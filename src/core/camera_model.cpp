@@ -203,6 +203,48 @@ void CameraModel::buildVisibilityGrid() {
       inside_grid_[static_cast<size_t>(gy) * grid_cols_ + gx] = inside ? 1 : 0;
     }
   }
+  inner_ = innerRectangle();
+}
+
+CameraModel::CellRectangle CameraModel::innerRectangle() const {
+  // Grown from the centre cell, one side at a time, while the new column or row is in the image
+  // throughout. Not the largest such rectangle in general, but near it for a lens's convex field.
+  auto inside = [&](int col, int row) { return inside_grid_[static_cast<size_t>(row) * grid_cols_ + col] != 0; };
+  CellRectangle r;
+  const int col = grid_cols_ / 2, row = grid_rows_ / 2;
+  if (!inside(col, row)) return r;
+  r = {col, col + 1, row, row + 1};
+  auto column_inside = [&](int c) {
+    for (int y = r.first_row; y < r.end_row; ++y)
+      if (!inside(c, y)) return false;
+    return true;
+  };
+  auto row_inside = [&](int y) {
+    for (int c = r.first_col; c < r.end_col; ++c)
+      if (!inside(c, y)) return false;
+    return true;
+  };
+  bool grown = true;
+  while (grown) {
+    grown = false;
+    if (r.first_col > 0 && column_inside(r.first_col - 1)) {
+      --r.first_col;
+      grown = true;
+    }
+    if (r.end_col < grid_cols_ && column_inside(r.end_col)) {
+      ++r.end_col;
+      grown = true;
+    }
+    if (r.first_row > 0 && row_inside(r.first_row - 1)) {
+      --r.first_row;
+      grown = true;
+    }
+    if (r.end_row < grid_rows_ && row_inside(r.end_row)) {
+      ++r.end_row;
+      grown = true;
+    }
+  }
+  return r;
 }
 
 }  // namespace beacon_landing

@@ -18,8 +18,13 @@ constexpr double kMaxClimbRad = degToRad(30.0);
 /*! The deviates of predict()'s movement and offsets for a block of particles. */
 struct MotionNoise {
   static constexpr int kBlock = 256;
+  static constexpr int kPerParticle = 9;  // yaw, track, climb, speed, then the five below
+  double drawn[kPerParticle * kBlock];  // in the generator's order, particle by particle
   double x[kBlock], y[kBlock], z[kBlock], roll[kBlock], pitch[kBlock];
 };
+// roughen()'s deviates per particle (x, y, z, yaw, roll and pitch offsets) and its block.
+constexpr int kRougheningDeviates = 6;
+constexpr int kRougheningBlock = 256;
 
 /*! What predict() computes once per frame for the movement and the offsets. */
 struct MovementStep {
@@ -69,13 +74,19 @@ void MotionModel::predict(double dt, double yaw_change, double noise_scale, Part
   MotionNoise noise;
   for (int first = 0; first < n; first += MotionNoise::kBlock) {
     const int count = std::min(MotionNoise::kBlock, n - first);
+    rng->gaussians(noise.drawn, MotionNoise::kPerParticle * count);
     for (int k = 0; k < count; ++k) {
       const int i = first + k;
-      p->yaw[i] = wrapAngle(p->yaw[i] + yaw_change + yaw_sigma * rng->gaussian());
-      p->track[i] = wrapAngle(p->track[i] + yaw_change + track_sigma * rng->gaussian());
-      p->climb[i] = std::clamp(p->climb[i] + climb_sigma * rng->gaussian(), -kMaxClimbRad, kMaxClimbRad);
-      p->speed[i] = std::max(0.0, p->speed[i] + speed_sigma * rng->gaussian());
-      for (double* deviates : {noise.x, noise.y, noise.z, noise.roll, noise.pitch}) deviates[k] = rng->gaussian();
+      const double* drawn = noise.drawn + MotionNoise::kPerParticle * k;
+      p->yaw[i] = wrapAngle(p->yaw[i] + yaw_change + yaw_sigma * drawn[0]);
+      p->track[i] = wrapAngle(p->track[i] + yaw_change + track_sigma * drawn[1]);
+      p->climb[i] = std::clamp(p->climb[i] + climb_sigma * drawn[2], -kMaxClimbRad, kMaxClimbRad);
+      p->speed[i] = std::max(0.0, p->speed[i] + speed_sigma * drawn[3]);
+      noise.x[k] = drawn[4];
+      noise.y[k] = drawn[5];
+      noise.z[k] = drawn[6];
+      noise.roll[k] = drawn[7];
+      noise.pitch[k] = drawn[8];
     }
     const MovementStep step{dt, position_sigma, offset_decay, offset_sigma, offset_bound};
     moveParticles(step, noise, count, p->speed.data() + first, p->climb.data() + first, p->track.data() + first,
@@ -97,13 +108,20 @@ void MotionModel::roughen(const CloudMoments& m, ParticleSet* p, FastRandom* rng
   const double spitch = scale * std::sqrt(m.attitude_offset_covariance(1, 1));
   const double offset_bound = degToRad(config_.max_attitude_offset_deg);
   const int n = p->size();
-  for (int i = 0; i < n; ++i) {
-    p->x[i] += sx * rng->gaussian();
-    p->y[i] += sy * rng->gaussian();
-    p->z[i] += sz * rng->gaussian();
-    p->yaw[i] = wrapAngle(p->yaw[i] + syaw * rng->gaussian());
-    p->roll_offset[i] = clampAttitudeOffset(p->roll_offset[i] + sroll * rng->gaussian(), offset_bound);
-    p->pitch_offset[i] = clampAttitudeOffset(p->pitch_offset[i] + spitch * rng->gaussian(), offset_bound);
+  double drawn[kRougheningDeviates * kRougheningBlock];
+  for (int first = 0; first < n; first += kRougheningBlock) {
+    const int count = std::min(kRougheningBlock, n - first);
+    rng->gaussians(drawn, kRougheningDeviates * count);
+    for (int k = 0; k < count; ++k) {
+      const int i = first + k;
+      const double* d = drawn + kRougheningDeviates * k;
+      p->x[i] += sx * d[0];
+      p->y[i] += sy * d[1];
+      p->z[i] += sz * d[2];
+      p->yaw[i] = wrapAngle(p->yaw[i] + syaw * d[3]);
+      p->roll_offset[i] = clampAttitudeOffset(p->roll_offset[i] + sroll * d[4], offset_bound);
+      p->pitch_offset[i] = clampAttitudeOffset(p->pitch_offset[i] + spitch * d[5], offset_bound);
+    }
   }
 }
 

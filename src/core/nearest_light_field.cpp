@@ -18,6 +18,9 @@ constexpr int kMaxReach = static_cast<int>(kCellsPerCap) + 2;
 // A query point may sit this far outside its fine cell by rounding of the cell arithmetic; the
 // sole-light test allows for it.
 constexpr double kFineMarginPx = 1e-6;
+// Cells beyond the cap by less than this are still visited by build(): rounding of the cell
+// arithmetic must not drop a candidate.
+constexpr double kReachMarginCells = 1e-6;
 
 /*! Along one axis, squared distances from a coordinate to the nearest and the farthest point of
  *  an interval: a rectangle's squared distances are the sums of its two axes'. */
@@ -86,16 +89,24 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
   Candidate* const candidates = candidates_.data();
   const double cap_sq = cap_sq_;
   size_t candidate_count = 0;
+  // Cells whose nearest point is a cap or more away along one axis are skipped: they hold no
+  // candidate, and their bound (at most the cap's square already) would not change. The margin
+  // keeps a cell that rounding puts right at the cap.
+  const double reach_cells = cap_ * inv_cell_ + kReachMarginCells;
   for (size_t i = 0; i < lights_.size(); ++i) {
     const Eigen::Vector2d& p = lights_[i];
-    const int cx = static_cast<int>(std::floor((p.x() - u0_) * inv_cell_));
-    const int cy = static_cast<int>(std::floor((p.y() - v0_) * inv_cell_));
-    const int gx_begin = std::max(0, cx - reach), gx_end = std::min(cols_ - 1, cx + reach) + 1;
+    const double fx = (p.x() - u0_) * inv_cell_, fy = (p.y() - v0_) * inv_cell_;
+    const int cx = static_cast<int>(std::floor(fx));
+    const int cy = static_cast<int>(std::floor(fy));
+    const int gx_begin = std::max({0, cx - reach, static_cast<int>(std::floor(fx - reach_cells))});
+    const int gx_end = std::min({cols_ - 1, cx + reach, static_cast<int>(std::floor(fx + reach_cells))}) + 1;
+    const int gy_begin = std::max({0, cy - reach, static_cast<int>(std::floor(fy - reach_cells))});
+    const int gy_end = std::min({rows_ - 1, cy + reach, static_cast<int>(std::floor(fy + reach_cells))}) + 1;
     for (int gx = gx_begin; gx < gx_end; ++gx) {
       const double x_lo = u0_ + gx * cell_;
       intervalDistancesSq(p.x(), x_lo, x_lo + cell_, &near_x_sq[gx - gx_begin], &far_x_sq[gx - gx_begin]);
     }
-    for (int gy = std::max(0, cy - reach); gy <= std::min(rows_ - 1, cy + reach); ++gy) {
+    for (int gy = gy_begin; gy < gy_end; ++gy) {
       const double y_lo = v0_ + gy * cell_;
       double near_y_sq, far_y_sq;
       intervalDistancesSq(p.y(), y_lo, y_lo + cell_, &near_y_sq, &far_y_sq);
@@ -114,11 +125,17 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
     }
   }
   // A light whose nearest point of the cell is beyond that bound can never be the nearest.
-  auto relevant = [&](const Candidate& c) { return c.near_sq <= bound_sq_[static_cast<size_t>(c.cell)]; };
+  // The relevant candidates are moved to the front, in order, without a branch per candidate.
   fill_count_.assign(cells, 0);
-  const Candidate* const candidates_end = candidates + candidate_count;
-  for (const Candidate* c = candidates; c < candidates_end; ++c)
-    fill_count_[static_cast<size_t>(c->cell)] += relevant(*c);
+  size_t relevant_count = 0;
+  for (size_t k = 0; k < candidate_count; ++k) {
+    const Candidate c = candidates[k];
+    const bool relevant = c.near_sq <= bound[static_cast<size_t>(c.cell)];
+    candidates[relevant_count] = c;
+    relevant_count += relevant;
+    fill_count_[static_cast<size_t>(c.cell)] += relevant;
+  }
+  const Candidate* const candidates_end = candidates + relevant_count;
   block_start_.assign(cells + 1, 0);
   for (size_t c = 0; c < cells; ++c)
     block_start_[c + 1] = block_start_[c] + (fill_count_[c] + kBlockLights - 1) / kBlockLights;
@@ -136,7 +153,6 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
   std::fill(fill_count_.begin(), fill_count_.end(), 0);
   for (const Candidate* candidate = candidates; candidate < candidates_end; ++candidate) {
     const Candidate& c = *candidate;
-    if (!relevant(c)) continue;
     LightBlock* list = blocks_.data() + block_start_[static_cast<size_t>(c.cell)];
     int hole = fill_count_[static_cast<size_t>(c.cell)]++;
     for (; hole > 0; --hole) {

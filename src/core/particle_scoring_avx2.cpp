@@ -89,7 +89,13 @@ BEACON_LANDING_AVX2 inline __m256d inImage(const CameraModel::VisibilityGrid& gr
   const __m256d gx = _mm256_mul_pd(_mm256_sub_pd(u, _mm256_set1_pd(grid.origin_u)), inv_cell);
   const __m256d gy = _mm256_mul_pd(_mm256_sub_pd(v, _mm256_set1_pd(grid.origin_v)), inv_cell);
   const __m256d on_grid = _mm256_and_pd(candidates, inRectangle(gx, gy, grid.cols, grid.rows));
-  if (_mm256_movemask_pd(on_grid) == 0) return on_grid;
+  // Lanes in the grid's inner rectangle are in the image without a look-up.
+  const __m256d inner = _mm256_and_pd(
+      _mm256_and_pd(_mm256_cmp_pd(gx, _mm256_set1_pd(grid.first_col), _CMP_GE_OQ),
+                    _mm256_cmp_pd(gx, _mm256_set1_pd(grid.end_col), _CMP_LT_OQ)),
+      _mm256_and_pd(_mm256_cmp_pd(gy, _mm256_set1_pd(grid.first_row), _CMP_GE_OQ),
+                    _mm256_cmp_pd(gy, _mm256_set1_pd(grid.end_row), _CMP_LT_OQ)));
+  if (_mm256_movemask_pd(_mm256_andnot_pd(inner, on_grid)) == 0) return on_grid;
   // Lanes off the grid read cell 0, which exists: some lane is on it.
   const LaneIndices cell = lanesOf(_mm_and_si128(cellIndex(gx, gy, grid.cols), narrow(_mm256_castpd_si256(on_grid))));
   const __m256i inside = _mm256_setr_epi64x(grid.cells[cell.lane[0]], grid.cells[cell.lane[1]],
@@ -198,14 +204,21 @@ BEACON_LANDING_AVX2 void scoreParticlesAvx2(const ScoringInputs& in, ParticleSet
   const __m256i bit = _mm256_set1_epi64x(1);
   const int n = particles->size();
   for (int first = 0; first < n; first += kLanes) {
-    alignas(32) double h[9][kLanes];
+    // The four homographies in one loop over the lanes, which the compiler vectorises: the same
+    // operations per lane as the portable kernel's, so the same bits.
+    alignas(32) double x[kLanes], y[kLanes], z[kLanes], yaw[kLanes], roll[kLanes], pitch[kLanes];
     for (int k = 0; k < kLanes; ++k) {
       const int i = std::min(first + k, n - 1);  // a short last group repeats its last particle
-      double row[9];
-      particleHomography(*in.basis, particles->x[i], particles->y[i], particles->z[i], particles->yaw[i],
-                         particles->roll_offset[i], particles->pitch_offset[i], row);
-      for (int e = 0; e < 9; ++e) h[e][k] = row[e];
+      x[k] = particles->x[i];
+      y[k] = particles->y[i];
+      z[k] = particles->z[i];
+      yaw[k] = particles->yaw[i];
+      roll[k] = particles->roll_offset[i];
+      pitch[k] = particles->pitch_offset[i];
     }
+    alignas(32) double h[9][kLanes];
+    for (int k = 0; k < kLanes; ++k)
+      particleHomography(*in.basis, x[k], y[k], z[k], yaw[k], roll[k], pitch[k], &h[0][k], kLanes);
     __m256d hv[9];
     for (int e = 0; e < 9; ++e) hv[e] = _mm256_load_pd(h[e]);
     __m256d total = _mm256_setzero_pd();

@@ -54,8 +54,14 @@ void ParticleSet::resize(int count) {
 double ParticleSet::essAt(double temperature, std::vector<double>* out) const {
   const int n = size();
   double max_log = -std::numeric_limits<double>::infinity();
+  // After a resampling every weight is the same: its logarithm is taken once.
+  double last_weight = std::numeric_limits<double>::quiet_NaN(), log_last_weight = 0.0;
   for (int i = 0; i < n; ++i) {
-    const double l = temperature * log_weight[i] + std::log(weight[i]);
+    if (!(weight[i] == last_weight)) {
+      last_weight = weight[i];
+      log_last_weight = std::log(last_weight);
+    }
+    const double l = temperature * log_weight[i] + log_last_weight;
     (*out)[i] = l;
     if (l > max_log) max_log = l;  // NaN never compares greater
   }

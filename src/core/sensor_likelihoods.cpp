@@ -5,6 +5,7 @@
 
 #include "beacon_landing/core/fast_sincos.hpp"
 #include "beacon_landing/core/geometry.hpp"
+#include "beacon_landing/core/vector_clones.hpp"
 
 namespace beacon_landing {
 
@@ -15,6 +16,25 @@ constexpr double kMinDownwardCosine = 0.3;
 constexpr double kUniformHeadingDensity = 1.0 / (2.0 * kPi);
 // A horizontal field component below this fraction of the total gives no usable bearing.
 constexpr double kMinHorizontalFraction = 0.05;
+
+/*! What AltimeterLikelihood::accumulate works out once per frame for its per-particle loop. */
+struct AltimeterStep {
+  double range, sigma, dt_to_frame, sensor_height_offset, inv_cos, log_inlier, log_outlier;
+};
+
+/*! The altimeter's max-mixture log-likelihood added to every particle's, in a branch-free loop
+ *  the compiler vectorises (vector_clones.hpp; fastSinCos is lane-wise). */
+BEACON_LANDING_VECTOR_CLONES
+void addAltimeterLogLikelihood(const AltimeterStep& step, int n, const double* __restrict z,
+                               const double* __restrict speed, const double* __restrict climb,
+                               double* __restrict log_weight) {
+  for (int i = 0; i < n; ++i) {
+    const double z_then = z[i] - speed[i] * fastSinCos(climb[i]).sin * step.dt_to_frame;
+    const double predicted = (z_then + step.sensor_height_offset) * step.inv_cos;
+    const double r = (step.range - predicted) / step.sigma;
+    log_weight[i] += std::max(step.log_inlier - 0.5 * r * r, step.log_outlier);
+  }
+}
 }  // namespace
 
 bool AltimeterLikelihood::accumulate(const RangeSample& range, double roll, double pitch,
@@ -32,14 +52,9 @@ bool AltimeterLikelihood::accumulate(const RangeSample& range, double roll, doub
   // true mixture by at most log 2 and costs no exp or log per particle.
   const double log_inlier = std::log((1.0 - config_.altimeter_outlier_ratio) * inlier_norm);
   const double log_outlier = std::log(std::max(outlier_density, 1e-300));
-  const double inv_cos = 1.0 / -axis.z();
-  const int n = p->size();
-  for (int i = 0; i < n; ++i) {
-    const double z_then = p->z[i] - p->speed[i] * fastSinCos(p->climb[i]).sin * dt_to_frame;
-    const double predicted = (z_then + sensor_height_offset) * inv_cos;
-    const double r = (range.range - predicted) / sigma;
-    p->log_weight[i] += std::max(log_inlier - 0.5 * r * r, log_outlier);
-  }
+  const AltimeterStep step{range.range, sigma,      dt_to_frame, sensor_height_offset,
+                           1.0 / -axis.z(), log_inlier, log_outlier};
+  addAltimeterLogLikelihood(step, p->size(), p->z.data(), p->speed.data(), p->climb.data(), p->log_weight.data());
   return true;
 }
 

@@ -196,3 +196,39 @@ TEST(BeaconLikelihood, MatchCountsTheNearestBeaconsAsManyAsThereAreLights) {
   EXPECT_EQ(cluttered.nearest, cluttered.visible);
   EXPECT_EQ(cluttered.nearest_matched, cluttered.visible);
 }
+
+TEST(CameraModel, VisibilityGridsInnerRectangleLiesInTheImage) {
+  // The AVX2 kernel takes a point in the inner rectangle as seen without looking at its cell:
+  // every cell of it must be in the image. It should also cover most of the image, or it saves
+  // nothing.
+  Eigen::Matrix3d k;
+  k << 500, 0, 320, 0, 500, 240, 0, 0, 1;
+  struct Lens {
+    const char* name;
+    CameraModel camera;
+  };
+  std::vector<Lens> lenses = {{"pinhole", test::makeCamera(false)}, {"rational", test::makeCamera(true)}};
+  for (double k1 : {-0.3, 0.2}) {
+    CameraModel camera;
+    std::string error;
+    ASSERT_TRUE(CameraModel::create(640, 480, k, DistortionModel::kPlumbBob, {k1, 0.01, 0.002, -0.001, 0}, &camera,
+                                    &error));
+    lenses.push_back({k1 < 0 ? "barrel" : "pincushion", camera});
+  }
+  for (const Lens& lens : lenses) {
+    const CameraModel::VisibilityGrid g = lens.camera.visibilityGrid();
+    ASSERT_LT(g.first_col, g.end_col) << lens.name;
+    ASSERT_LT(g.first_row, g.end_row) << lens.name;
+    ASSERT_GE(g.first_col, 0);
+    ASSERT_LE(g.end_col, g.cols);
+    ASSERT_GE(g.first_row, 0);
+    ASSERT_LE(g.end_row, g.rows);
+    int inside = 0;
+    for (int i = 0; i < g.cols * g.rows; ++i) inside += g.cells[i] != 0;
+    for (int row = g.first_row; row < g.end_row; ++row)
+      for (int col = g.first_col; col < g.end_col; ++col)
+        ASSERT_NE(g.cells[row * g.cols + col], 0) << lens.name << " cell " << col << ", " << row;
+    const int inner = (g.end_col - g.first_col) * (g.end_row - g.first_row);
+    EXPECT_GT(inner, 0.6 * inside) << lens.name << ": inner " << inner << " of " << inside << " cells in the image";
+  }
+}

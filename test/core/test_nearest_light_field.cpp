@@ -28,18 +28,22 @@ void expectBruteForceAnswer(const NearestLightField& field, const std::vector<Ei
 TEST(NearestLightField, EqualsBruteForceUpToTheCap) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-20.0, 660.0), v(-20.0, 530.0);
-  for (int lights_count : {0, 1, 5, 64}) {
-    std::vector<Eigen::Vector2d> lights;
-    for (int i = 0; i < lights_count; ++i) lights.emplace_back(u(rng), v(rng));
-    NearestLightField field;
-    const double cap = 40.0;
-    field.build(lights, -10.0, -10.0, 660.0, 530.0, cap);
-    std::uniform_real_distribution<double> inside_u(-10.0, 649.99), inside_v(-10.0, 519.99);
-    for (int q = 0; q < 20000; ++q) {
-      const double qu = inside_u(rng), qv = inside_v(rng);
-      double best = cap;
-      for (const auto& p : lights) best = std::min(best, (p - Eigen::Vector2d(qu, qv)).norm());
-      ASSERT_NEAR(field.distance(qu, qv), best, 1e-9) << lights_count << " lights at " << qu << "," << qv;
+  std::uniform_real_distribution<double> inside_u(-10.0, 649.99), inside_v(-10.0, 519.99);
+  // Caps below four cells of the minimum size, and whole and fractional numbers of cells: the
+  // cells build() visits around a light follow from the cap.
+  for (double cap : {6.0, 13.0, 40.0, 100.0}) {
+    for (int lights_count : {0, 1, 5, 64}) {
+      std::vector<Eigen::Vector2d> lights;
+      for (int i = 0; i < lights_count; ++i) lights.emplace_back(u(rng), v(rng));
+      NearestLightField field;
+      field.build(lights, -10.0, -10.0, 660.0, 530.0, cap);
+      for (int q = 0; q < 20000; ++q) {
+        const double qu = inside_u(rng), qv = inside_v(rng);
+        double best = cap;
+        for (const auto& p : lights) best = std::min(best, (p - Eigen::Vector2d(qu, qv)).norm());
+        ASSERT_NEAR(field.distance(qu, qv), best, 1e-9)
+            << lights_count << " lights at " << qu << "," << qv << ", cap " << cap;
+      }
     }
   }
 }

@@ -74,13 +74,21 @@ class CameraModel {
     double origin_u, origin_v, inv_cell;
     int cols, rows;
     const unsigned char* cells;
+    /*! A rectangle of cells, [first_col, end_col) x [first_row, end_row), every one of them in
+     *  the image: a point in it needs no look-up. Empty when no cell is in the image. */
+    int first_col, end_col, first_row, end_row;
   };
   VisibilityGrid visibilityGrid() const {
-    return {grid_origin_u_, grid_origin_v_, inv_grid_cell_, grid_cols_, grid_rows_, inside_grid_.data()};
+    return {grid_origin_u_, grid_origin_v_, inv_grid_cell_, grid_cols_, grid_rows_, inside_grid_.data(),
+            inner_.first_col, inner_.end_col, inner_.first_row, inner_.end_row};
   }
 
  private:
+  struct CellRectangle {
+    int first_col = 0, end_col = 0, first_row = 0, end_row = 0;
+  };
   void buildVisibilityGrid();
+  CellRectangle innerRectangle() const;
 
   int width_ = 0;
   int height_ = 0;
@@ -96,6 +104,7 @@ class CameraModel {
   int grid_cols_ = 0;
   int grid_rows_ = 0;
   std::vector<unsigned char> inside_grid_;
+  CellRectangle inner_;  // see VisibilityGrid
 };
 
 }  // namespace beacon_landing

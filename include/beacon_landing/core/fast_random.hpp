@@ -41,13 +41,32 @@ class FastRandom {
     const std::uint32_t bits = static_cast<std::uint32_t>(spare_bits_ & 0xFFFFu);
     spare_bits_ >>= 16;
     --spare_count_;
+    return deviate(quantiles(), bits);
+  }
+
+  /*! \p count deviates into \p out: the same as \p count calls of gaussian() in a row, but
+   *  whole draws at a time, without a branch per deviate. */
+  void gaussians(double* out, int count) {
+    int k = 0;
+    for (; k < count && spare_count_ > 0; ++k) out[k] = gaussian();
     const std::array<float, kQuantiles + 1>& q = quantiles();
+    for (; k + 4 <= count; k += 4) {
+      const std::uint64_t bits = next();
+      for (int j = 0; j < 4; ++j) out[k + j] = deviate(q, static_cast<std::uint32_t>((bits >> (16 * j)) & 0xFFFFu));
+    }
+    for (; k < count; ++k) out[k] = gaussian();
+  }
+
+ private:
+  static constexpr int kQuantiles = 4096;
+
+  /*! The deviate of 16 random bits: 12 pick the quantile, 4 the point between it and the next. */
+  static double deviate(const std::array<float, kQuantiles + 1>& q, std::uint32_t bits) {
     const std::uint32_t index = bits >> 4;
     const float fraction = (static_cast<float>(bits & 15u) + 0.5f) * (1.0f / 16.0f);
     return q[index] + fraction * (q[index + 1] - q[index]);
   }
 
- private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
   std::uint64_t next() {
@@ -61,8 +80,6 @@ class FastRandom {
     state_[3] = rotl(state_[3], 45);
     return result;
   }
-
-  static constexpr int kQuantiles = 4096;
 
   /*! Quantiles of the standard normal at (k + 0.5) / (kQuantiles + 1), by bisection on erfc. */
   static const std::array<float, kQuantiles + 1>& quantiles() {

@@ -48,12 +48,14 @@ inline int bitCount(std::uint64_t x) {
   return static_cast<int>((x * 0x0101010101010101ull) >> 56);
 }
 
-/*! The homography of one particle, row-major into \p h: h * (bx, by, 1) is the camera point
+/*! The homography of one particle, row-major into \p h (element e at h[e * stride]: the AVX2
+ *  kernel writes four particles' side by side): h * (bx, by, 1) is the camera point
  *  of beacon (bx, by, 0), K R_bc^T (R^T Rz(-yaw) (b - T) - t_bc), R = Ry(pitch + pitch offset)
  *  Rx(roll + roll offset), the angles' sines and cosines by the addition theorems.
  *  M = R^T Rz(-yaw) [e1 e2 -T] is written out (its zeros skipped): one 3x3 product, not three. */
 inline void particleHomography(const BeaconLikelihood::ProjectionBasis& basis, double x, double y, double z,
-                               double yaw, double roll_offset, double pitch_offset, double h[9]) {
+                               double yaw, double roll_offset, double pitch_offset, double* h,
+                               int stride = 1) {
   const SinCos yaw_sc = fastSinCos(yaw);
   const double c = yaw_sc.cos, s = yaw_sc.sin;
   const double gx = -(c * x + s * y), gy = s * x - c * y;
@@ -70,9 +72,10 @@ inline void particleHomography(const BeaconLikelihood::ProjectionBasis& basis, d
                        c * spcr + s * sr, s * spcr - c * sr, gx * spcr - gy * sr - z * cpcr};
   const double* k = basis.k_camera;
   for (int r = 0; r < 3; ++r) {
-    for (int col = 0; col < 3; ++col)
-      h[3 * r + col] = k[3 * r] * m[col] + k[3 * r + 1] * m[3 + col] + k[3 * r + 2] * m[6 + col];
-    h[3 * r + 2] -= basis.k_camera_offset[r];
+    for (int col = 0; col < 3; ++col) {
+      const double e = k[3 * r] * m[col] + k[3 * r + 1] * m[3 + col] + k[3 * r + 2] * m[6 + col];
+      h[stride * (3 * r + col)] = col == 2 ? e - basis.k_camera_offset[r] : e;
+    }
   }
 }
 
