@@ -141,6 +141,7 @@ class LandingEstimator::Impl {
     base_to_camera_ = base_to_camera;
     has_camera_ = true;
     detector_.reserve(camera.width(), camera.height());
+    prepareLightField();
     refiner_.setGeometry(camera_, base_to_camera_, config_.runway.beacons);
     hypotheses_.setGeometry(camera_, base_to_camera_, config_.runway.beacons);
     return true;
@@ -164,12 +165,24 @@ class LandingEstimator::Impl {
     config_ = next;
     detector_ = BeaconDetector(config_.detector);
     if (has_camera_) detector_.reserve(camera_.width(), camera_.height());
+    if (has_camera_) prepareLightField();
     motion_ = MotionModel(config_.filter);
     altimeter_ = AltimeterLikelihood(config_.filter);
     heading_ = HeadingLikelihood(config_.filter, config_.runway.azimuth_rad, config_.magnetic_declination_rad);
     integrity_ = IntegrityMonitor(config_.integrity);
     reserveForLights();
     return true;
+  }
+
+  /*! The nearest-light field's grids sized for the ideal image and filter/max_distance_px now,
+   *  not in the first frame: their first touch costs page faults, 70 ms on a distorted camera's
+   *  ideal image in this machine's VM. */
+  void prepareLightField() { buildLightField({}); }
+
+  /*! The nearest-light field of \p lights over the ideal image. */
+  void buildLightField(const std::vector<Eigen::Vector2d>& lights) {
+    light_field_.build(lights, camera_.idealBoundsMin().x(), camera_.idealBoundsMin().y(),
+                       camera_.idealBoundsSize().x(), camera_.idealBoundsSize().y(), config_.filter.max_distance_px);
   }
 
   /*! Every per-light buffer sized for detector/max_detections up front: a frame with more lights
@@ -230,8 +243,7 @@ class LandingEstimator::Impl {
     lights_.clear();
     for (const Detection& d : detections_)  // blob radii in raw pixels: near enough
       lights_.add(camera_.pixelToIdeal({d.u, d.v}), std::sqrt(d.area_px / kPi), d.amplitude);
-    light_field_.build(lights_.ideal, camera_.idealBoundsMin().x(), camera_.idealBoundsMin().y(),
-                 camera_.idealBoundsSize().x(), camera_.idealBoundsSize().y(), config_.filter.max_distance_px);
+    buildLightField(lights_.ideal);
 
     const bool coasting = state_ == EstimatorState::kLost || imu_timed_out;
     motion_.predict(dt, yaw_change, coasting ? kLostNoiseScale : 1.0, &particles_, &rng_);
