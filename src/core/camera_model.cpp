@@ -209,38 +209,30 @@ void CameraModel::buildVisibilityGrid() {
 CameraModel::CellRectangle CameraModel::innerRectangle() const {
   // Grown from the centre cell, one side at a time, while the new column or row is in the image
   // throughout. Not the largest such rectangle in general, but near it for a lens's convex field.
-  auto inside = [&](int col, int row) { return inside_grid_[static_cast<size_t>(row) * grid_cols_ + col] != 0; };
-  CellRectangle r;
+  auto all_inside = [&](const CellRectangle& cells) {
+    for (int row = cells.first_row; row < cells.end_row; ++row)
+      for (int col = cells.first_col; col < cells.end_col; ++col)
+        if (inside_grid_[static_cast<size_t>(row) * grid_cols_ + col] == 0) return false;
+    return true;
+  };
   const int col = grid_cols_ / 2, row = grid_rows_ / 2;
-  if (!inside(col, row)) return r;
-  r = {col, col + 1, row, row + 1};
-  auto column_inside = [&](int c) {
-    for (int y = r.first_row; y < r.end_row; ++y)
-      if (!inside(c, y)) return false;
-    return true;
-  };
-  auto row_inside = [&](int y) {
-    for (int c = r.first_col; c < r.end_col; ++c)
-      if (!inside(c, y)) return false;
-    return true;
-  };
+  CellRectangle r{col, col + 1, row, row + 1};
+  if (!all_inside(r)) return CellRectangle{};
   bool grown = true;
   while (grown) {
     grown = false;
-    if (r.first_col > 0 && column_inside(r.first_col - 1)) {
-      --r.first_col;
-      grown = true;
-    }
-    if (r.end_col < grid_cols_ && column_inside(r.end_col)) {
-      ++r.end_col;
-      grown = true;
-    }
-    if (r.first_row > 0 && row_inside(r.first_row - 1)) {
-      --r.first_row;
-      grown = true;
-    }
-    if (r.end_row < grid_rows_ && row_inside(r.end_row)) {
-      ++r.end_row;
+    // The column or row just outside each side (of the rectangle as grown so far), taken when all
+    // of it is in the image.
+    for (int k = 0; k < 4; ++k) {
+      const CellRectangle side = k == 0   ? CellRectangle{r.first_col - 1, r.first_col, r.first_row, r.end_row}
+                                 : k == 1 ? CellRectangle{r.end_col, r.end_col + 1, r.first_row, r.end_row}
+                                 : k == 2 ? CellRectangle{r.first_col, r.end_col, r.first_row - 1, r.first_row}
+                                          : CellRectangle{r.first_col, r.end_col, r.end_row, r.end_row + 1};
+      const bool on_grid = side.first_col >= 0 && side.end_col <= grid_cols_ && side.first_row >= 0 &&
+                           side.end_row <= grid_rows_;
+      if (!on_grid || !all_inside(side)) continue;
+      r = {std::min(r.first_col, side.first_col), std::max(r.end_col, side.end_col),
+           std::min(r.first_row, side.first_row), std::max(r.end_row, side.end_row)};
       grown = true;
     }
   }
