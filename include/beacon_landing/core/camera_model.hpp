@@ -75,7 +75,7 @@ class CameraModel {
     int cols, rows;
     const unsigned char* cells;
     /*! A rectangle of cells, [first_col, end_col) x [first_row, end_row), every one of them in
-     *  the image: a point in it needs no look-up. Empty when no cell is in the image. */
+     *  the image: a point in it needs no look-up. Empty when the centre cell is not in the image. */
     int first_col, end_col, first_row, end_row;
   };
   VisibilityGrid visibilityGrid() const {
