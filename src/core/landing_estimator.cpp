@@ -164,8 +164,10 @@ class LandingEstimator::Impl {
     }
     config_ = next;
     detector_ = BeaconDetector(config_.detector);
-    if (has_camera_) detector_.reserve(camera_.width(), camera_.height());
-    if (has_camera_) prepareLightField();
+    if (has_camera_) {
+      detector_.reserve(camera_.width(), camera_.height());
+      prepareLightField();
+    }
     motion_ = MotionModel(config_.filter);
     altimeter_ = AltimeterLikelihood(config_.filter);
     heading_ = HeadingLikelihood(config_.filter, config_.runway.azimuth_rad, config_.magnetic_declination_rad);

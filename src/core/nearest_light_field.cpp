@@ -12,8 +12,9 @@ namespace {
 // build than they save per query.
 constexpr double kCellsPerCap = 4.0;
 constexpr double kMinCellPx = 4.0;
-// The cells a light can reach in each direction: ceil(cap / cell) + 1, cap / cell <= kCellsPerCap
-// (one more for its rounding).
+// The cells within the cap of a light along one axis number at most 2 cap / cell + 2, with
+// cap / cell <= kCellsPerCap: never more than 2 kMaxReach + 1 (build()'s per-axis arrays,
+// reserve()'s candidates).
 constexpr int kMaxReach = static_cast<int>(kCellsPerCap) + 2;
 // A query point may sit this far outside its fine cell by rounding of the cell arithmetic; the
 // sole-light test allows for it.
@@ -43,7 +44,7 @@ inline void rectangleDistances(double px, double py, double x_lo, double y_lo, d
 }  // namespace
 
 void NearestLightField::reserve(size_t max_lights) {
-  // A light is a candidate of at most (2 reach + 1)^2 cells; every block holds at least one of
+  // A light is a candidate of at most (2 kMaxReach + 1)^2 cells; every block holds at least one of
   // them.
   const size_t side = 2 * static_cast<size_t>(kMaxReach) + 1;
   const size_t max_candidates = max_lights * side * side;
@@ -80,7 +81,6 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
   // nearest light of every point of a cell is no farther than the best "farthest corner". The
   // squared distances to a cell's rectangle are sums of a column's and a row's part, each worked
   // out once per light.
-  const int reach = std::min(kMaxReach, static_cast<int>(std::ceil(cap_ / cell_)) + 1);
   double near_x_sq[2 * kMaxReach + 1], far_x_sq[2 * kMaxReach + 1];
   double* const bound = bound_sq_.data();
   // Written through a pointer, field by field: push_back assembled each candidate on the stack
@@ -96,12 +96,10 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
   for (size_t i = 0; i < lights_.size(); ++i) {
     const Eigen::Vector2d& p = lights_[i];
     const double fx = (p.x() - u0_) * inv_cell_, fy = (p.y() - v0_) * inv_cell_;
-    const int cx = static_cast<int>(std::floor(fx));
-    const int cy = static_cast<int>(std::floor(fy));
-    const int gx_begin = std::max({0, cx - reach, static_cast<int>(std::floor(fx - reach_cells))});
-    const int gx_end = std::min({cols_ - 1, cx + reach, static_cast<int>(std::floor(fx + reach_cells))}) + 1;
-    const int gy_begin = std::max({0, cy - reach, static_cast<int>(std::floor(fy - reach_cells))});
-    const int gy_end = std::min({rows_ - 1, cy + reach, static_cast<int>(std::floor(fy + reach_cells))}) + 1;
+    const int gx_begin = std::max(0, static_cast<int>(std::floor(fx - reach_cells)));
+    const int gx_end = std::min(cols_ - 1, static_cast<int>(std::floor(fx + reach_cells))) + 1;
+    const int gy_begin = std::max(0, static_cast<int>(std::floor(fy - reach_cells)));
+    const int gy_end = std::min(rows_ - 1, static_cast<int>(std::floor(fy + reach_cells))) + 1;
     for (int gx = gx_begin; gx < gx_end; ++gx) {
       const double x_lo = u0_ + gx * cell_;
       intervalDistancesSq(p.x(), x_lo, x_lo + cell_, &near_x_sq[gx - gx_begin], &far_x_sq[gx - gx_begin]);

@@ -52,8 +52,8 @@ bool AltimeterLikelihood::accumulate(const RangeSample& range, double roll, doub
   // true mixture by at most log 2 and costs no exp or log per particle.
   const double log_inlier = std::log((1.0 - config_.altimeter_outlier_ratio) * inlier_norm);
   const double log_outlier = std::log(std::max(outlier_density, 1e-300));
-  const AltimeterStep step{range.range, sigma,      dt_to_frame, sensor_height_offset,
-                           1.0 / -axis.z(), log_inlier, log_outlier};
+  const AltimeterStep step{range.range, sigma, dt_to_frame, sensor_height_offset, 1.0 / -axis.z(), log_inlier,
+                           log_outlier};
   addAltimeterLogLikelihood(step, p->size(), p->z.data(), p->speed.data(), p->climb.data(), p->log_weight.data());
   return true;
 }
