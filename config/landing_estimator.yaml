@@ -139,6 +139,15 @@ filter:
                             # near a beacon projected a few pixels off: on the simulated approaches
                             # beacons' lights stood at least 0.29 of that median, texture at most
                             # 0.11. 0 uses every light.
+  refine_outlier_probability: 0.2  # default 0.2, 0 never. Far out (every associated beacon within
+                            # 3x the nearest one's range, at least 7 of them) a light whose residual
+                            # stands out of the other lights' scatter (an F test of the fit without
+                            # it, over all the beacons at once) with a probability below this is not
+                            # its beacon's: a hot spot merged into the blob. It is dropped and the fit
+                            # redone, up to 3 a frame. On clutter seed 9 one light 0.7 px off held the
+                            # fix 9 m along the line of sight for seconds, where the lights scatter by
+                            # 0.05 px and centroid_sigma_px leaves 0.3. 0.2: clutter's worst
+                            # convergence 7 of 10 seeds within 5 s (4 without; 0.05: 6).
   refine_prior_inflation: 16.0   # default 16. Scale of the particle covariance used as its prior
                             # (16: its sigmas doubled twice). Right after acquisition the cloud
                             # lags along the runway while its spread has already shrunk; at 4 it

@@ -113,6 +113,7 @@ bool EstimatorConfig::validate(std::string* error) const {
   c.positive("filter/smoother_measured_acceleration_noise_m2ps3", filter.smoother_measured_acceleration_noise_m2ps3);
   c.inRange("filter/refine_prior_inflation", filter.refine_prior_inflation, 1.0, 1000.0);
   c.inRange("filter/refine_min_relative_amplitude", filter.refine_min_relative_amplitude, 0.0, 1.0);
+  c.inRange("filter/refine_outlier_probability", filter.refine_outlier_probability, 0.0, 0.5);
   c.inRange("filter/imu_max_extrapolation_s", filter.imu_max_extrapolation_s, 0.0, 1.0);
 
   c.inRange("integrity/confidence", integrity.confidence, 0.5, 1.0 - 1e-9);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 
 #include "beacon_landing/core/geometry.hpp"
 
@@ -16,6 +17,16 @@ constexpr int kYaw = 3;
 // far above double rounding at runway distances.
 constexpr double kPositionStep = 1e-3;
 constexpr double kAngleStep = 1e-6;
+// The outlier test (worstOutlier) needs this many residuals beyond the pose's six to judge the
+// others' scatter by; fewer (close in, a handful of beacons) and no light is dropped.
+constexpr int kMinOutlierTestDof = 6;
+// The scatter of the residuals is never taken below this: exact synthetic lights would make any
+// beacon's residual of a micropixel look like an outlier. Sub-pixel centroids do not get better.
+constexpr double kMinResidualScalePx = 0.05;
+// ... and only while the farthest associated beacon is at most this many times as far as the
+// nearest (worstOutlier says why).
+constexpr double kMaxOutlierTestDepthRatio = 3.0;
+constexpr double kSteps[6] = {kPositionStep, kPositionStep, kPositionStep, kAngleStep, kAngleStep, kAngleStep};
 
 Eigen::Isometry3d bodyPose(const PoseVector& p) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -100,6 +111,145 @@ double PoseRefiner::predictedRange(const PoseVector& pose, const RangeSample& ra
   return axis.z() < -1e-3 ? sensor.translation().z() / -axis.z() : 1e9;
 }
 
+PoseRefiner::Views PoseRefiner::views(const PoseVector& pose) const {
+  Views v;
+  v.view = runwayToCamera(pose);
+  for (int k = 0; k < 6; ++k) {
+    PoseVector plus = pose, minus = pose;
+    plus(k) += kSteps[k];
+    minus(k) -= kSteps[k];
+    v.plus[k] = runwayToCamera(plus);
+    v.minus[k] = runwayToCamera(minus);
+  }
+  return v;
+}
+
+bool PoseRefiner::beaconResidual(const Views& v, size_t beacon, const FrameLights& lights, Eigen::Vector2d* residual,
+                                 Eigen::Matrix<double, 2, 6>* jacobian) const {
+  Eigen::Vector2d pixel;
+  if (!project(v.view, beacons_[beacon], &pixel)) return false;
+  *residual = pixel - lights.ideal[static_cast<size_t>(association_[beacon])];
+  for (int k = 0; k < 6; ++k) {
+    Eigen::Vector2d p_plus, p_minus;
+    project(v.plus[k], beacons_[beacon], &p_plus);
+    project(v.minus[k], beacons_[beacon], &p_minus);
+    jacobian->col(k) = (p_plus - p_minus) / (2.0 * kSteps[k]);
+  }
+  return true;
+}
+
+double PoseRefiner::huberWeight(const Eigen::Vector2d& residual, const Options& options) {
+  const double norm = residual.norm();
+  return norm <= options.huber_px ? 1.0 : options.huber_px / norm;
+}
+
+bool PoseRefiner::solve(const PoseVector& start, const PoseVector& prior, const PoseMatrix& prior_information,
+                        const FrameLights& lights, const RangeSample* range, double altimeter_sigma_m,
+                        const Options& options, Fit* fit) const {
+  const double pixel_weight = 1.0 / (options.centroid_sigma_px * options.centroid_sigma_px);
+  PoseVector x = start;
+  PoseMatrix information = prior_information;
+  int associated = 0;
+  for (const int a : association_) associated += a >= 0;
+  for (int iter = 0; iter < options.iterations; ++iter) {
+    information = prior_information;
+    PoseVector gradient = prior_information * difference(x, prior);
+    double sum_sq = 0.0, weighted_sum_sq = 0.0;
+    const Views v = views(x);  // the pose's view and its twelve neighbours', once per iteration
+    for (size_t b = 0; b < beacons_.size(); ++b) {
+      if (association_[b] < 0) continue;
+      Eigen::Vector2d r;
+      Eigen::Matrix<double, 2, 6> j;
+      if (!beaconResidual(v, b, lights, &r, &j)) continue;
+      const double w = huberWeight(r, options) * pixel_weight;
+      information.noalias() += w * j.transpose() * j;
+      gradient.noalias() += w * j.transpose() * r;
+      sum_sq += r.squaredNorm();
+      weighted_sum_sq += w * r.squaredNorm();
+    }
+    if (range != nullptr) {
+      const double r = predictedRange(x, *range) - range->range;
+      if (std::abs(r) < 5.0 * altimeter_sigma_m + 1.0) {  // a gross outlier is left out
+        PoseVector j;
+        for (int k = 0; k < 6; ++k) {
+          PoseVector plus = x, minus = x;
+          plus(k) += kSteps[k];
+          minus(k) -= kSteps[k];
+          j(k) = (predictedRange(plus, *range) - predictedRange(minus, *range)) / (2.0 * kSteps[k]);
+        }
+        const double w = 1.0 / (altimeter_sigma_m * altimeter_sigma_m);
+        information.noalias() += w * j * j.transpose();
+        gradient.noalias() += w * j * r;
+      }
+    }
+    const Eigen::LDLT<PoseMatrix> solver(information);
+    if (solver.info() != Eigen::Success) return false;
+    const PoseVector step = -solver.solve(gradient);
+    if (!step.allFinite()) return false;
+    x += step;
+    x(kYaw) = wrapAngle(x(kYaw));
+    fit->rms_residual_px = std::sqrt(sum_sq / associated);
+    fit->chi_square_px = weighted_sum_sq / pixel_weight;
+    if (step.head<3>().norm() < 1e-4 && step.tail<3>().norm() < 1e-7) break;
+  }
+  fit->pose = x;
+  fit->information = information;
+  return true;
+}
+
+int PoseRefiner::worstOutlier(const Fit& fit, const FrameLights& lights, const Options& options) const {
+  // Leaving beacon b out lowers the fit's chi-square by d_b = r^T S^-1 r, S = R - J C J^T: its
+  // residual's covariance once the pose's own uncertainty C (which b helped shrink) is taken out,
+  // so a beacon that drags the pose onto itself still shows. d_b is weighed against the scatter
+  // of the other beacons' residuals (an F test, the externally studentised residual), not
+  // against centroid_sigma_px, which leaves room for lens-model errors: on the simulator the
+  // lights scatter by 0.05 px, and one 0.7 px off moved the fix 9 m.
+  int associated = 0;
+  for (const int a : association_) associated += a >= 0;
+  const int dof = 2 * (associated - 1) - 6;  // the other beacons' residuals less the pose
+  if (dof < kMinOutlierTestDof) return -1;
+  const PoseMatrix covariance = fit.information.inverse();
+  if (!covariance.allFinite()) return -1;
+  const double variance = options.centroid_sigma_px * options.centroid_sigma_px;
+  const double min_scatter = kMinResidualScalePx * kMinResidualScalePx;  // px^2
+  // The F(2, dof) quantile of the per-beacon tail probability (Bonferroni over the beacons).
+  const double tail = options.outlier_probability / associated;
+  const double critical = 0.5 * dof * (std::pow(tail, -2.0 / dof) - 1.0);
+  const Views v = views(fit.pose);
+  // One scatter judges every beacon only where their lights are alike: far out every beacon is
+  // a blur of the same few pixels. Close in the nearest blobs are tens of pixels wide and their
+  // centroids an order of magnitude noisier than the far ones', which the test would drop.
+  double min_depth = std::numeric_limits<double>::infinity(), max_depth = 0.0;
+  for (size_t b = 0; b < beacons_.size(); ++b) {
+    if (association_[b] < 0) continue;
+    const double depth = (v.view * Eigen::Vector3d(beacons_[b].x(), beacons_[b].y(), 0.0)).z();
+    min_depth = std::min(min_depth, depth);
+    max_depth = std::max(max_depth, depth);
+  }
+  if (!(max_depth <= kMaxOutlierTestDepthRatio * min_depth)) return -1;
+  const double total = fit.chi_square_px;
+  int worst = -1;
+  double worst_ratio = critical;
+  for (size_t b = 0; b < beacons_.size(); ++b) {
+    if (association_[b] < 0) continue;
+    Eigen::Vector2d r;
+    Eigen::Matrix<double, 2, 6> j;
+    if (!beaconResidual(v, b, lights, &r, &j)) continue;
+    const Eigen::Matrix2d s =
+        (variance / huberWeight(r, options)) * Eigen::Matrix2d::Identity() - j * covariance * j.transpose();
+    const Eigen::LLT<Eigen::Matrix2d> llt(s);
+    if (llt.info() != Eigen::Success) continue;  // b alone fixes part of the pose: no test for it
+    const double deleted = r.dot(llt.solve(r)) * variance;  // px^2, as chi_square_px
+    const double scatter = std::max((total - deleted) / dof, min_scatter);
+    const double ratio = 0.5 * deleted / scatter;
+    if (ratio > worst_ratio) {
+      worst_ratio = ratio;
+      worst = static_cast<int>(b);
+    }
+  }
+  return worst;
+}
+
 RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& prior_covariance,
                                      const NearestLightField& field, const FrameLights& lights, const RangeSample* range,
                                      double altimeter_sigma_m, const Options& options) const {
@@ -114,69 +264,23 @@ RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& 
 
   const PoseMatrix prior_information = prior_covariance.inverse();
   if (!prior_information.allFinite()) return result;
-  const double pixel_weight = 1.0 / (options.centroid_sigma_px * options.centroid_sigma_px);
-  const double steps[6] = {kPositionStep, kPositionStep, kPositionStep, kAngleStep, kAngleStep, kAngleStep};
-
-  PoseVector x = prior;
-  PoseMatrix information = prior_information;
-  for (int iter = 0; iter < options.iterations; ++iter) {
-    information = prior_information;
-    PoseVector gradient = prior_information * difference(x, prior);
-    double sum_sq = 0.0;
-    // The views of the pose and of its twelve central-difference neighbours, once per iteration.
-    const Eigen::Isometry3d view = runwayToCamera(x);
-    Eigen::Isometry3d view_plus[6], view_minus[6];
-    for (int k = 0; k < 6; ++k) {
-      PoseVector plus = x, minus = x;
-      plus(k) += steps[k];
-      minus(k) -= steps[k];
-      view_plus[k] = runwayToCamera(plus);
-      view_minus[k] = runwayToCamera(minus);
-    }
-    for (size_t b = 0; b < beacons_.size(); ++b) {
-      if (association_[b] < 0) continue;
-      Eigen::Vector2d pixel;
-      if (!project(view, beacons_[b], &pixel)) continue;
-      const Eigen::Vector2d r = pixel - lights.ideal[static_cast<size_t>(association_[b])];
-      Eigen::Matrix<double, 2, 6> j;
-      for (int k = 0; k < 6; ++k) {
-        Eigen::Vector2d p_plus, p_minus;
-        project(view_plus[k], beacons_[b], &p_plus);
-        project(view_minus[k], beacons_[b], &p_minus);
-        j.col(k) = (p_plus - p_minus) / (2.0 * steps[k]);
-      }
-      const double norm = r.norm();
-      const double huber = norm <= options.huber_px ? 1.0 : options.huber_px / norm;
-      information.noalias() += huber * pixel_weight * j.transpose() * j;
-      gradient.noalias() += huber * pixel_weight * j.transpose() * r;
-      sum_sq += r.squaredNorm();
-    }
-    if (range != nullptr) {
-      const double r = predictedRange(x, *range) - range->range;
-      if (std::abs(r) < 5.0 * altimeter_sigma_m + 1.0) {  // a gross outlier is left out
-        PoseVector j;
-        for (int k = 0; k < 6; ++k) {
-          PoseVector plus = x, minus = x;
-          plus(k) += steps[k];
-          minus(k) -= steps[k];
-          j(k) = (predictedRange(plus, *range) - predictedRange(minus, *range)) / (2.0 * steps[k]);
-        }
-        const double w = 1.0 / (altimeter_sigma_m * altimeter_sigma_m);
-        information.noalias() += w * j * j.transpose();
-        gradient.noalias() += w * j * r;
-      }
-    }
-    const Eigen::LDLT<PoseMatrix> solver(information);
-    if (solver.info() != Eigen::Success) return result;
-    const PoseVector step = -solver.solve(gradient);
-    if (!step.allFinite()) return result;
-    x += step;
-    x(kYaw) = wrapAngle(x(kYaw));
-    result.rms_residual_px = std::sqrt(sum_sq / result.associated);
-    if (step.head<3>().norm() < 1e-4 && step.tail<3>().norm() < 1e-7) break;
+  Fit fit;
+  if (!solve(prior, prior, prior_information, lights, range, altimeter_sigma_m, options, &fit)) return result;
+  // A beacon whose light is not its own (a hot spot next to it, the two blobs merged) pulls the
+  // whole fit: far out, one such light 1.8 px off moved the fix 20 m along the line of sight
+  // (clutter seed 3). The worst one is dropped and the fit redone while it stands out.
+  for (int dropped = 0; options.outlier_probability > 0.0 && dropped < options.max_outliers &&
+                        result.associated > options.min_associated;
+       ++dropped) {
+    const int worst = worstOutlier(fit, lights, options);
+    if (worst < 0) break;
+    association_[static_cast<size_t>(worst)] = -1;
+    --result.associated;
+    if (!solve(fit.pose, prior, prior_information, lights, range, altimeter_sigma_m, options, &fit)) return result;
   }
-  result.pose = x;
-  result.covariance = information.inverse();
+  result.pose = fit.pose;
+  result.rms_residual_px = fit.rms_residual_px;
+  result.covariance = fit.information.inverse();
   result.converged = result.covariance.allFinite();
   return result;
 }

@@ -1,6 +1,8 @@
 // PoseRefiner: the Gauss-Newton fit on the associated beacons, and the lights it must not use.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "beacon_landing/core/pose_refiner.hpp"
 #include "synthetic_scene.hpp"
 
@@ -20,13 +22,40 @@ class PoseRefinerTest : public ::testing::Test {
   void SetUp() override {
     truth_ << -300.0, 2.0, 16.0, degToRad(0.3), degToRad(-2.0), degToRad(1.0);
     beacons_ = test::makeRunway().beacons;
+    lightBeacons();
+    ASSERT_GE(lights_.size(), 10u);
+  }
+
+  /*! A light at every beacon's exact ideal projection under the truth. */
+  void lightBeacons() {
+    lights_.clear();
     for (const Eigen::Vector2d& b : beacons_) {
       Eigen::Vector2d pixel;
       if (project(b, &pixel)) {
         lights_.add(pixel, kLightRadiusPx, kBeaconAmplitude);
       }
     }
-    ASSERT_GE(lights_.size(), 10u);
+  }
+
+  /*! The truth 1000 m out on a 3 degree glide, every beacon 900-1600 m away: the lights are
+   *  alike, and the refinement tests them against each other. */
+  void lookFromFarOut() {
+    truth_ << -1000.0, 2.0, 55.0, degToRad(0.3), degToRad(-2.0), degToRad(1.0);
+    lightBeacons();
+    ASSERT_GE(lights_.size(), 12u);
+  }
+
+  /*! Centroid noise of \p sigma_px per axis on every light, the same draws in every run. */
+  void addCentroidNoise(double sigma_px) {
+    std::mt19937 random(3);
+    std::normal_distribution<double> noise(0.0, sigma_px);
+    for (Eigen::Vector2d& l : lights_.ideal) l += Eigen::Vector2d(noise(random), noise(random));
+  }
+
+  static PoseRefiner::Options withoutOutlierTest() {
+    PoseRefiner::Options options;
+    options.outlier_probability = 0.0;
+    return options;
   }
 
   Eigen::Isometry3d runwayToCamera() const {
@@ -139,4 +168,48 @@ TEST_F(PoseRefinerTest, LeavesOutAFaintLightNearADeadBeacon) {
   const RefinementResult fooled = refine(perturbedPrior(), every_light);
   EXPECT_EQ(fooled.associated, static_cast<int>(lights_.size()));
   EXPECT_GT((fooled.pose.head<3>() - truth_.head<3>()).norm(), 1e-2);
+}
+
+// Far out a hot spot merged into a beacon's blob drew its centroid 0.8 px aside (clutter seed 9:
+// 0.7 px, the fix 9 m along the line of sight). The beacon stands out of the others' 0.05 px
+// scatter and is dropped; the fit without it is as good as the others' noise allows. Kept, it
+// moves the pose by metres.
+TEST_F(PoseRefinerTest, DropsALightThatStandsOutOfTheOthersFarOut) {
+  lookFromFarOut();
+  addCentroidNoise(0.05);
+  const RefinementResult honest = refine(perturbedPrior());
+  ASSERT_TRUE(honest.converged);
+  EXPECT_EQ(honest.associated, static_cast<int>(lights_.size())) << "no honest light is dropped";
+  const double honest_error = (honest.pose.head<3>() - truth_.head<3>()).norm();
+
+  lights_.ideal[2] += Eigen::Vector2d(0.6, -0.5);
+  const RefinementResult r = refine(perturbedPrior());
+  ASSERT_TRUE(r.converged);
+  EXPECT_EQ(r.associated, static_cast<int>(lights_.size()) - 1);
+  EXPECT_LT((r.pose.head<3>() - truth_.head<3>()).norm(), honest_error + 0.5) << r.pose.transpose();
+
+  const RefinementResult kept = refine(perturbedPrior(), withoutOutlierTest());
+  EXPECT_EQ(kept.associated, static_cast<int>(lights_.size()));
+  EXPECT_GT((kept.pose.head<3>() - truth_.head<3>()).norm(), honest_error + 2.0) << kept.pose.transpose();
+}
+
+// Two merged lights, the second smaller: both go, one after the other.
+TEST_F(PoseRefinerTest, DropsTwoLightsThatStandOutOneAfterTheOther) {
+  lookFromFarOut();
+  addCentroidNoise(0.05);
+  lights_.ideal[2] += Eigen::Vector2d(0.6, -0.5);
+  lights_.ideal[7] += Eigen::Vector2d(-0.3, 0.35);
+  const RefinementResult r = refine(perturbedPrior());
+  ASSERT_TRUE(r.converged);
+  EXPECT_EQ(r.associated, static_cast<int>(lights_.size()) - 2);
+}
+
+// From 300 m the nearest beacons are 200 m away and the farthest 900 m: their blobs differ too
+// much for one scatter to judge them all, and a light 0.8 px off is kept.
+TEST_F(PoseRefinerTest, LeavesTheOutlierTestToLightsAlike) {
+  addCentroidNoise(0.05);
+  lights_.ideal[2] += Eigen::Vector2d(0.6, -0.5);
+  const RefinementResult r = refine(perturbedPrior());
+  ASSERT_TRUE(r.converged);
+  EXPECT_EQ(r.associated, static_cast<int>(lights_.size()));
 }

@@ -39,6 +39,11 @@ class PoseRefiner {
     /*! A light fainter than this fraction of the median amplitude of the associated lights is
      *  not a beacon's (filter/refine_min_relative_amplitude). */
     double min_relative_amplitude = 0.2;
+    /*! A beacon whose residual stands out of the others' scatter with a probability below this
+     *  (over all the associated beacons) is dropped and the fit redone, the worst first
+     *  (filter/refine_outlier_probability; 0: never). */
+    double outlier_probability = 0.2;
+    int max_outliers = 3;  // at most this many dropped per frame
     int min_associated = 4;
     int iterations = 5;
   };
@@ -62,6 +67,29 @@ class PoseRefiner {
   /*! The runway-to-camera transform of \p pose: one per pose, not per beacon (its rotation
    *  takes three sines and cosines). */
   Eigen::Isometry3d runwayToCamera(const PoseVector& pose) const;
+  /*! The view of a pose and of its twelve central-difference neighbours (for the Jacobians). */
+  struct Views {
+    Eigen::Isometry3d view, plus[6], minus[6];
+  };
+  Views views(const PoseVector& pose) const;
+  /*! The residual (projection minus light, ideal pixels) of an associated beacon and its
+   *  Jacobian; false when the beacon is behind the camera. */
+  bool beaconResidual(const Views& v, size_t beacon, const FrameLights& lights, Eigen::Vector2d* residual,
+                      Eigen::Matrix<double, 2, 6>* jacobian) const;
+  static double huberWeight(const Eigen::Vector2d& residual, const Options& options);
+  struct Fit {
+    PoseVector pose = PoseVector::Zero();
+    PoseMatrix information = PoseMatrix::Identity();
+    double rms_residual_px = 0.0;
+    double chi_square_px = 0.0;  // sum of the Huber-weighted squared residuals, px^2
+  };
+  /*! Gauss-Newton from \p start on the associated beacons, the prior and the range. */
+  bool solve(const PoseVector& start, const PoseVector& prior, const PoseMatrix& prior_information,
+             const FrameLights& lights, const RangeSample* range, double altimeter_sigma_m, const Options& options,
+             Fit* fit) const;
+  /*! The associated beacon whose residual stands out most from the others' scatter, if beyond
+   *  options.outlier_probability; else -1. */
+  int worstOutlier(const Fit& fit, const FrameLights& lights, const Options& options) const;
   /*! Ideal-pixel projection of \p beacon through \p runway_to_camera; false when behind the
    *  camera. */
   bool project(const Eigen::Isometry3d& runway_to_camera, const Eigen::Vector2d& beacon, Eigen::Vector2d* pixel) const;
