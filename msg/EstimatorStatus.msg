@@ -13,6 +13,8 @@ uint32 detections                 # bright spots found in the frame
 uint32 visible_beacons            # beacons the estimate projects inside the image
 uint32 matched_beacons            # of those, with a detection within the match radius
 float32 mean_match_distance_px    # mean distance of matched beacons to their nearest detection
+uint32 refinement_outliers        # lights the refinement left out far out as not their beacon's
+                                  # (a hot spot in the blob; filter/refine_outlier_probability)
 float32 processing_time_ms        # time spent in the estimator core for this frame
 float32 latency_ms                # image callback entry to ~pose publication (the node's own share)
 float32 stamp_latency_ms          # image header.stamp to ~pose publication (now - stamp): includes

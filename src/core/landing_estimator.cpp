@@ -578,6 +578,7 @@ class LandingEstimator::Impl {
     r->visible_beacons = match.visible;
     r->matched_beacons = match.matched;
     r->mean_match_distance_px = match.mean_matched_distance_px;
+    r->refinement_outliers = refinement_.outliers;
     r->distance_to_landing_point_m = r->pose.position.head<2>().norm();
     r->reseeded = reseeded_;
   }

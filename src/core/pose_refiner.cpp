@@ -276,6 +276,7 @@ RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& 
     if (worst < 0) break;
     association_[static_cast<size_t>(worst)] = -1;
     --result.associated;
+    ++result.outliers;
     if (!solve(fit.pose, prior, prior_information, lights, range, altimeter_sigma_m, options, &fit)) return result;
   }
   result.pose = fit.pose;

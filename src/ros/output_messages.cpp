@@ -78,6 +78,7 @@ EstimatorStatus toStatusMessage(const FrameResult& result, const std_msgs::Heade
   msg.visible_beacons = static_cast<uint32_t>(result.visible_beacons);
   msg.matched_beacons = static_cast<uint32_t>(result.matched_beacons);
   msg.mean_match_distance_px = static_cast<float>(result.mean_match_distance_px);
+  msg.refinement_outliers = static_cast<uint32_t>(result.refinement_outliers);
   msg.processing_time_ms = static_cast<float>(result.processing_time_ms);
   msg.latency_ms = static_cast<float>(latency.callback_ms);
   msg.stamp_latency_ms = static_cast<float>(latency.stamp_ms);

@@ -180,12 +180,14 @@ TEST_F(PoseRefinerTest, DropsALightThatStandsOutOfTheOthersFarOut) {
   const RefinementResult honest = refine(perturbedPrior());
   ASSERT_TRUE(honest.converged);
   EXPECT_EQ(honest.associated, static_cast<int>(lights_.size())) << "no honest light is dropped";
+  EXPECT_EQ(honest.outliers, 0);
   const double honest_error = (honest.pose.head<3>() - truth_.head<3>()).norm();
 
   lights_.ideal[2] += Eigen::Vector2d(0.6, -0.5);
   const RefinementResult r = refine(perturbedPrior());
   ASSERT_TRUE(r.converged);
   EXPECT_EQ(r.associated, static_cast<int>(lights_.size()) - 1);
+  EXPECT_EQ(r.outliers, 1);
   EXPECT_LT((r.pose.head<3>() - truth_.head<3>()).norm(), honest_error + 0.5) << r.pose.transpose();
 
   const RefinementResult kept = refine(perturbedPrior(), withoutOutlierTest());
@@ -202,6 +204,7 @@ TEST_F(PoseRefinerTest, DropsTwoLightsThatStandOutOneAfterTheOther) {
   const RefinementResult r = refine(perturbedPrior());
   ASSERT_TRUE(r.converged);
   EXPECT_EQ(r.associated, static_cast<int>(lights_.size()) - 2);
+  EXPECT_EQ(r.outliers, 2);
 }
 
 // From 300 m the nearest beacons are 200 m away and the farthest 900 m: their blobs differ too

@@ -38,6 +38,7 @@ struct FrameResult {
   int visible_beacons = 0;
   int matched_beacons = 0;
   double mean_match_distance_px = 0.0;
+  int refinement_outliers = 0;                // lights the refinement dropped as not their beacon's
   double processing_time_ms = 0.0;
   double distance_to_landing_point_m = 0.0;
   bool reseeded = false;                      // the cloud was re-seeded on this frame

@@ -25,6 +25,7 @@ using PoseMatrix = Eigen::Matrix<double, 6, 6>;
 struct RefinementResult {
   bool converged = false;
   int associated = 0;            // beacons used
+  int outliers = 0;              // of the beacons associated at first, dropped by the outlier test
   PoseVector pose = PoseVector::Zero();
   PoseMatrix covariance = PoseMatrix::Identity();
   double rms_residual_px = 0.0;  // of the associated beacons after refinement
