@@ -15,7 +15,7 @@ constexpr const char* kHeader =
     "true_x,true_y,true_z,true_roll_deg,true_pitch_deg,true_yaw_deg,true_distance_m,"
     "err_x,err_y,err_z,err_3d,err_roll_deg,err_pitch_deg,err_yaw_deg,"
     "integrity_ok,integrity_verdict,hpl_m,vpl_m,chi_square,chi_square_threshold,matched_fraction,"
-    "alias_probability";
+    "alias_probability,refinement_outliers";
 constexpr int kTruthAndErrorColumns = 14;
 
 void writeCells(std::ostream& out, std::initializer_list<double> values) {
@@ -63,6 +63,7 @@ void writeFrameCsv(std::ostream& out, const std::vector<EstimateSample>& estimat
     writeCells(out, {integrity.horizontal_protection_level_m, integrity.vertical_protection_level_m,
                      integrity.chi_square, integrity.chi_square_threshold, integrity.matched_fraction,
                      result.alias_probability});
+    out << ',' << result.refinement_outliers;
     out << '\n';
   }
   out.flags(saved_flags);

@@ -339,7 +339,7 @@ TEST(FrameCsv, OneRowPerEstimateWithEmptyTruthCellsOutsideTheSpan) {
   std::string header;
   std::getline(lines, header);
   const long columns = std::count(header.begin(), header.end(), ',') + 1;
-  EXPECT_EQ(columns, 43);
+  EXPECT_EQ(columns, 44);
   std::vector<std::string> rows;
   for (std::string row; std::getline(lines, row);) {
     EXPECT_EQ(std::count(row.begin(), row.end(), ',') + 1, columns) << row;

@@ -10,8 +10,9 @@
  *  errors (estimate - truth): err_x err_y err_z err_3d err_roll_deg err_pitch_deg err_yaw_deg.
  *  Truth and error cells are empty for a frame outside the truth's time span. Last, the integrity
  *  monitor's output: integrity_ok (0/1), integrity_verdict, hpl_m vpl_m (protection levels),
- *  chi_square chi_square_threshold (residual test), matched_fraction, and alias_probability (the
- *  posterior mass of the layout's aliases, alias_monitor.hpp).
+ *  chi_square chi_square_threshold (residual test), matched_fraction, alias_probability (the
+ *  posterior mass of the layout's aliases, alias_monitor.hpp), and refinement_outliers (lights
+ *  the refinement left out as not their beacon's, pose_refiner.hpp).
  */
 
 #include <ostream>
