@@ -144,13 +144,11 @@ double PoseRefiner::huberWeight(const Eigen::Vector2d& residual, const Options& 
 }
 
 bool PoseRefiner::solve(const PoseVector& start, const PoseVector& prior, const PoseMatrix& prior_information,
-                        const FrameLights& lights, const RangeSample* range, double altimeter_sigma_m,
-                        const Options& options, Fit* fit) const {
+                        int associated, const FrameLights& lights, const RangeSample* range,
+                        double altimeter_sigma_m, const Options& options, Fit* fit) const {
   const double pixel_weight = 1.0 / (options.centroid_sigma_px * options.centroid_sigma_px);
   PoseVector x = start;
   PoseMatrix information = prior_information;
-  int associated = 0;
-  for (const int a : association_) associated += a >= 0;
   for (int iter = 0; iter < options.iterations; ++iter) {
     information = prior_information;
     PoseVector gradient = prior_information * difference(x, prior);
@@ -197,15 +195,14 @@ bool PoseRefiner::solve(const PoseVector& start, const PoseVector& prior, const 
   return true;
 }
 
-int PoseRefiner::worstOutlier(const Fit& fit, const FrameLights& lights, const Options& options) const {
+int PoseRefiner::worstOutlier(const Fit& fit, int associated, const FrameLights& lights,
+                              const Options& options) const {
   // Leaving beacon b out lowers the fit's chi-square by d_b = r^T S^-1 r, S = R - J C J^T: its
   // residual's covariance once the pose's own uncertainty C (which b helped shrink) is taken out,
   // so a beacon that drags the pose onto itself still shows. d_b is weighed against the scatter
   // of the other beacons' residuals (an F test, the externally studentised residual), not
   // against centroid_sigma_px, which leaves room for lens-model errors: on the simulator the
   // lights scatter by 0.05 px, and one 0.7 px off moved the fix 9 m.
-  int associated = 0;
-  for (const int a : association_) associated += a >= 0;
   const int dof = 2 * (associated - 1) - 6;  // the other beacons' residuals less the pose
   if (dof < kMinOutlierTestDof) return -1;
   const PoseMatrix covariance = fit.information.inverse();
@@ -265,19 +262,22 @@ RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& 
   const PoseMatrix prior_information = prior_covariance.inverse();
   if (!prior_information.allFinite()) return result;
   Fit fit;
-  if (!solve(prior, prior, prior_information, lights, range, altimeter_sigma_m, options, &fit)) return result;
+  if (!solve(prior, prior, prior_information, result.associated, lights, range, altimeter_sigma_m, options, &fit))
+    return result;
   // A beacon whose light is not its own (a hot spot next to it, the two blobs merged) pulls the
   // whole fit: far out, one such light 1.8 px off moved the fix 20 m along the line of sight
   // (clutter seed 3). The worst one is dropped and the fit redone while it stands out.
   for (int dropped = 0; options.outlier_probability > 0.0 && dropped < options.max_outliers &&
                         result.associated > options.min_associated;
        ++dropped) {
-    const int worst = worstOutlier(fit, lights, options);
+    const int worst = worstOutlier(fit, result.associated, lights, options);
     if (worst < 0) break;
     association_[static_cast<size_t>(worst)] = -1;
     --result.associated;
     ++result.outliers;
-    if (!solve(fit.pose, prior, prior_information, lights, range, altimeter_sigma_m, options, &fit)) return result;
+    if (!solve(fit.pose, prior, prior_information, result.associated, lights, range, altimeter_sigma_m, options,
+               &fit))
+      return result;
   }
   result.pose = fit.pose;
   result.rms_residual_px = fit.rms_residual_px;

@@ -84,13 +84,14 @@ class PoseRefiner {
     double rms_residual_px = 0.0;
     double chi_square_px = 0.0;  // sum of the Huber-weighted squared residuals, px^2
   };
-  /*! Gauss-Newton from \p start on the associated beacons, the prior and the range. */
-  bool solve(const PoseVector& start, const PoseVector& prior, const PoseMatrix& prior_information,
+  /*! Gauss-Newton from \p start on the \p associated beacons (association_), the prior and the
+   *  range. */
+  bool solve(const PoseVector& start, const PoseVector& prior, const PoseMatrix& prior_information, int associated,
              const FrameLights& lights, const RangeSample* range, double altimeter_sigma_m, const Options& options,
              Fit* fit) const;
-  /*! The associated beacon whose residual stands out most from the others' scatter, if beyond
-   *  options.outlier_probability; else -1. */
-  int worstOutlier(const Fit& fit, const FrameLights& lights, const Options& options) const;
+  /*! Of the \p associated beacons, the one whose residual stands out most from the others'
+   *  scatter, if beyond options.outlier_probability; else -1. */
+  int worstOutlier(const Fit& fit, int associated, const FrameLights& lights, const Options& options) const;
   /*! Ideal-pixel projection of \p beacon through \p runway_to_camera; false when behind the
    *  camera. */
   bool project(const Eigen::Isometry3d& runway_to_camera, const Eigen::Vector2d& beacon, Eigen::Vector2d* pixel) const;
