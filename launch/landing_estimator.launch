@@ -17,6 +17,9 @@
   <arg name="magnetometer" default="magnetometer"/>
   <arg name="initialpose" default="initialpose"/>
   <arg name="output" default="screen"/>
+  <!-- a command the manager (or the standalone node) runs under, as roslaunch's launch-prefix:
+       e.g. "valgrind"; the sanitized tests preload the ASan runtime this way -->
+  <arg name="launch_prefix" default=""/>
 
   <group ns="$(arg ns)">
     <rosparam command="load" file="$(arg params)" ns="$(arg name)"/>
@@ -27,10 +30,11 @@
     <remap from="initialpose" to="$(arg initialpose)"/>
 
     <node if="$(eval not standalone and start_manager)" pkg="nodelet" type="nodelet"
-          name="$(arg manager)" args="manager" output="$(arg output)"/>
+          name="$(arg manager)" args="manager" output="$(arg output)"
+          launch-prefix="$(arg launch_prefix)"/>
     <node unless="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(arg name)"
           args="load beacon_landing/LandingEstimatorNodelet $(arg manager)" output="$(arg output)"/>
     <node if="$(arg standalone)" pkg="beacon_landing" type="landing_estimator_node"
-          name="$(arg name)" output="$(arg output)"/>
+          name="$(arg name)" output="$(arg output)" launch-prefix="$(arg launch_prefix)"/>
   </group>
 </launch>

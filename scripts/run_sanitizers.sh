@@ -18,8 +18,9 @@
 # test_beacon_landing_sim and test_core; the measurements themselves run in the normal build
 # (scripts/run_tests.sh, CI's first step).
 #
-# Reports: every process of the run has the ASan runtime preloaded (rostest, roslaunch, python
-# and the nodelet manager are not instrumented) and writes to $ws/sanitizer/report.<exe>.<pid>.
+# Reports: every instrumented process of the run writes to $ws/sanitizer/report.<exe>.<pid>: our
+# executables, and the nodelet manager (not instrumented), which the test launch files start with
+# the ASan runtime preloaded (scripts/sanitizer_build.sh: san_env).
 # scripts/sanitizer_reports.py judges them: ASan and UBSan errors always fail; leaks fail for our
 # executables, the nodelet manager and any stack through our libraries; leaks of the tools the
 # run starts (python3, make, sh, xargs, ...) are listed, not counted. test/fuzz/lsan.supp and

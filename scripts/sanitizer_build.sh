@@ -48,12 +48,16 @@ build_sanitized() {
     { tail -n 60 "$sanitizer_ws/build.log"; echo "sanitizer build: failed (log $sanitizer_ws/build.log)"; return 1; }
 }
 
-# san_env REPORT_DIR COMMAND...: runs COMMAND with the ASan runtime preloaded (python, rostest and
-# the nodelet manager are not instrumented), reports written to REPORT_DIR/report.<exe>.<pid>.
-# Leak reports exit 0 (the tools the run starts must not fail on their own leaks; the reports are
-# judged from the files); ASan/UBSan errors abort the process that hit them.
+# san_env REPORT_DIR COMMAND...: runs COMMAND with the sanitizers' options, reports written to
+# REPORT_DIR/report.<exe>.<pid>. Our executables carry the ASan runtime; the one process that is not
+# ours but loads our instrumented code, the nodelet manager, gets it preloaded through the test
+# launch files' launch_prefix (BEACON_LANDING_TEST_LAUNCH_PREFIX). Preloading it everywhere would
+# also put rostest, roslaunch, rosmaster and make under ASan: 11 s -> 35 s a rostest, leak checks
+# of the python heaps at exit most of it.
+# Leak reports exit 0 (a process must not fail on its own leaks; the reports are judged from the
+# files); ASan/UBSan errors abort the process that hit them.
 san_env() {
-  env LD_PRELOAD="$libasan" \
+  env BEACON_LANDING_TEST_LAUNCH_PREFIX="env LD_PRELOAD=$libasan" \
     ASAN_OPTIONS="detect_leaks=1:log_path=$1/report:log_exe_name=1:halt_on_error=1:detect_odr_violation=0" \
     LSAN_OPTIONS="suppressions=$repo/test/fuzz/lsan.supp:exitcode=0:print_suppressions=0" \
     UBSAN_OPTIONS="suppressions=$repo/test/fuzz/ubsan.supp:halt_on_error=1:print_stacktrace=1:log_path=$1/report:log_exe_name=1" \

@@ -8,8 +8,8 @@ A report fails the run when it is
 - a leak report from one of our processes: an executable named on the command line (ours:
   the package's binaries and the nodelet manager that runs our plugin), or any process whose
   leak passes through our libraries or binaries.
-Leak-only reports of the other processes the run starts under LD_PRELOAD (python3, make, sh,
-xargs, cmake, ...) are not our code: listed, never counted.
+Leak-only reports of any other process that runs with the ASan runtime (a tool started with it
+preloaded, such as the self-test's foreign_tool) are not our code: listed, never counted.
 
     scripts/sanitizer_reports.py REPORT_DIR OUR_EXECUTABLE...
 Prints each failing report (first 40 lines) and "sanitizer reports from project processes: N";
