@@ -190,9 +190,10 @@ integrity:
 # Evenly spaced rows look the same from one spacing further on: only the rows' ends tell the two
 # poses apart, and with the end beacons dead nothing does. The ground points where the estimate
 # and each shift that maps most beacons onto beacons put beacons are looked at on every tracked
-# frame and found lit or dark; the aliases that these points do not rule out widen the published
-# covariance by their posterior weight and withhold integrity (ALIAS_NOT_RULED_OUT). The
-# estimate itself stays where the filter has it.
+# frame and found lit or dark; the aliases that these points do not rule out (the heaviest, until
+# the others weigh at most 1 - integrity/confidence together) widen the published covariance by
+# their whole shift and withhold integrity (ALIAS_NOT_RULED_OUT). The estimate itself stays where
+# the filter has it.
 alias:
   enabled: true             # default true. false: no aliases watched (a layout without them
                             # has none to watch anyway).
@@ -209,6 +210,14 @@ alias:
   dead_beacon_probability: 0.01   # default 0.01 (up to 0.5). Prior that a beacon is dark. Raise it
                             # where beacons are known to fail: a dark point then weighs less
                             # against a pose that puts a beacon there.
+  dead_beacon_prior_weight: 100.0 # default 100 ground points (0.01 to 1e6). The rate of dark beacons
+                            # is not taken as known: each pose is weighed with it integrated out
+                            # (a Beta prior of mean dead_beacon_probability, worth this many
+                            # points), so a pose whose own beacons are often dark (30 % of them
+                            # failed) does not rule out an alias that needs two more dark ones.
+                            # Large: the rate is taken as exactly dead_beacon_probability. At 20,
+                            # one dead beacon of 16 already kept the one-spacing alias above the
+                            # integrity risk (integrity available 22 % instead of 91 %).
   false_light_probability: 0.01   # default 0.01 (up to 0.5). Prior of a steady light (a hot spot)
                             # at a point where no beacon is. With both at 0.01 the one-spacing
                             # aliases of a fully lit layout keep 2e-4 (two points each).

@@ -64,13 +64,16 @@ std::vector<Eigen::Vector2d> findLayoutAliases(const std::vector<Eigen::Vector2d
   return aliases;
 }
 
+namespace {
+double logBeta(double a, double b) { return std::lgamma(a) + std::lgamma(b) - std::lgamma(a + b); }
+}  // namespace
+
 void AliasMonitor::configure(const AliasConfig& config, const std::vector<Eigen::Vector2d>& beacons) {
   config_ = config;
-  // Log-likelihood ratios of a ground point's look between a pose with a beacon there and one
-  // without: a dark point (a dead beacon, or no beacon and no false light), a lit one (a beacon,
-  // or a false light).
-  dead_cost_ = std::log((1.0 - config.false_light_probability) / config.dead_beacon_probability);
-  false_light_cost_ = std::log((1.0 - config.dead_beacon_probability) / config.false_light_probability);
+  dead_prior_ = config.dead_beacon_probability * config.dead_beacon_prior_weight;
+  lit_prior_ = (1.0 - config.dead_beacon_probability) * config.dead_beacon_prior_weight;
+  log_false_light_ = std::log(config.false_light_probability);
+  log_no_false_light_ = std::log1p(-config.false_light_probability);
   aliases_.clear();
   if (config.enabled)
     aliases_ = findLayoutAliases(beacons, config.overlap_tolerance_m, config.min_overlap_fraction, config.max_aliases);
@@ -96,6 +99,7 @@ void AliasMonitor::configure(const AliasConfig& config, const std::vector<Eigen:
   in_view_.resize(ground_points_.size());
   depth_.resize(ground_points_.size());
   evidence_.assign(aliases_.size(), 0.0);
+  weight_.assign(aliases_.size(), 0.0);
   reset();
 }
 
@@ -106,14 +110,27 @@ void AliasMonitor::reset() {
 }
 
 double AliasMonitor::cost(size_t h) const {
-  double total = 0.0;
+  // The points counted so far: those where the pose puts a beacon (how many of them dark), and
+  // those where it puts none (how many of them lit).
+  int beacons = 0, dark = 0, empty = 0, false_lights = 0;
   for (size_t g = 0; g < ground_points_.size(); ++g) {
     if (looks_[g] < config_.min_looks) continue;
     const bool lit = 2 * lit_looks_[g] >= looks_[g];
-    if (lit && !has_beacon_[h][g]) total += false_light_cost_;
-    if (!lit && has_beacon_[h][g]) total += dead_cost_;
+    if (has_beacon_[h][g]) {
+      ++beacons;
+      dark += !lit;
+    } else {
+      ++empty;
+      false_lights += lit;
+    }
   }
-  return total;
+  // The rate of dark beacons is integrated out under its Beta prior (beta-binomial): a pose
+  // with 5 of its 16 beacons dark makes a high rate likely, and two more dark ones then cost a
+  // factor of about 300 (test_alias_monitor.cpp), not the 10^4 of a rate fixed at 0.01.
+  const double dead_beacons =
+      logBeta(dead_prior_ + dark, lit_prior_ + beacons - dark) - logBeta(dead_prior_, lit_prior_);
+  const double steady_lights = false_lights * log_false_light_ + (empty - false_lights) * log_no_false_light_;
+  return -(dead_beacons + steady_lights);
 }
 
 AliasAssessment AliasMonitor::update(const Eigen::Vector3d& position, double yaw, double roll, double pitch,
@@ -147,12 +164,18 @@ AliasAssessment AliasMonitor::update(const Eigen::Vector3d& position, double yaw
   double total = std::exp(-strongest);
   for (double e : evidence_) total += std::exp(e - strongest);
   for (size_t k = 0; k < aliases_.size(); ++k) {
-    const double w = std::exp(evidence_[k] - strongest) / total;
-    assessment.probability += w;
-    if (w > integrity_risk) {
-      assessment.not_ruled_out = true;
-      assessment.spread += aliases_[k] * aliases_[k].transpose();
-    }
+    weight_[k] = std::exp(evidence_[k] - strongest) / total;
+    assessment.probability += weight_[k];
+  }
+  // The heaviest aliases are covered until the mass left out is at most the integrity risk: six
+  // aliases of 2e-4 each are ruled out no more than one of 1.2e-3.
+  double left_out = assessment.probability;
+  for (size_t covered = 0; covered < aliases_.size() && left_out > integrity_risk; ++covered) {
+    const size_t k = static_cast<size_t>(std::max_element(weight_.begin(), weight_.end()) - weight_.begin());
+    assessment.not_ruled_out = true;
+    assessment.spread += aliases_[k] * aliases_[k].transpose();
+    left_out -= weight_[k];
+    weight_[k] = -1.0;  // covered
   }
   return assessment;
 }

@@ -130,6 +130,7 @@ bool EstimatorConfig::validate(std::string* error) const {
   c.inRange("alias/resolution_px", alias.resolution_px, 0.0, 1000.0);
   c.inRange("alias/min_looks", alias.min_looks, 1, 100000);
   c.inRange("alias/dead_beacon_probability", alias.dead_beacon_probability, 1e-9, 0.5);
+  c.inRange("alias/dead_beacon_prior_weight", alias.dead_beacon_prior_weight, 0.01, 1e6);
   c.inRange("alias/false_light_probability", alias.false_light_probability, 1e-9, 0.5);
 
   c.finite("initial_pose/x", prior.x);

@@ -181,6 +181,7 @@ void loadAlias(KeyLoader& keys, AliasConfig* c) {
   keys.number("alias/resolution_px", &c->resolution_px);
   keys.integer("alias/min_looks", &c->min_looks);
   keys.number("alias/dead_beacon_probability", &c->dead_beacon_probability);
+  keys.number("alias/dead_beacon_prior_weight", &c->dead_beacon_prior_weight);
   keys.number("alias/false_light_probability", &c->false_light_probability);
 }
 

@@ -58,7 +58,8 @@ class AliasMonitorTest : public ::testing::Test {
 
   /*! One frame at time \p t of the approach with only the beacons \p lit (all when empty), and
    *  lights at the ground points \p extra. */
-  AliasAssessment frame(double t, const std::vector<bool>& lit = {}, const std::vector<Eigen::Vector2d>& extra = {}) {
+  AliasAssessment frame(double t, const std::vector<bool>& lit = {}, const std::vector<Eigen::Vector2d>& extra = {},
+                        double integrity_risk = 1e-3) {
     const test::TruthPose truth = test::approachPose(t);
     projection_.prepare(camera_, base_to_camera_, truth.roll, truth.pitch);
     std::vector<Eigen::Vector2d> projected;
@@ -79,7 +80,7 @@ class AliasMonitorTest : public ::testing::Test {
     field_.build(lights_, camera_.idealBoundsMin().x(), camera_.idealBoundsMin().y(), camera_.idealBoundsSize().x(),
                  camera_.idealBoundsSize().y(), 48.0);
     return monitor_.update(truth.position, truth.yaw, truth.roll, truth.pitch, Eigen::Vector2d::Zero(), camera_,
-                           base_to_camera_, field_, 3.0, 1e-3);
+                           base_to_camera_, field_, 3.0, integrity_risk);
   }
 
   /*! All beacons but those at \p dead_x. */
@@ -106,18 +107,84 @@ TEST_F(AliasMonitorTest, TheRowsEndsRuleTheAliasesOut) {
   AliasAssessment a;
   for (int i = 1; i <= 25; ++i) a = frame(4.0 + 0.04 * i);
   // One spacing on, the pose puts the nearest pair on dark ground (two dead beacons); one
-  // spacing back, it has no beacon for the nearest lit pair (two false lights).
+  // spacing back, it has no beacon for the nearest lit pair (two false lights). With every beacon
+  // lit, two dark points cost nearly what a rate known to be 0.01 would charge (at most 3 times
+  // less: the rate is uncertain).
   const double two_points = 2.0 * std::log(0.99 / 0.01);
   for (size_t k = 0; k < monitor_.aliases().size(); ++k) {
     const bool one_spacing = std::abs(std::abs(monitor_.aliases()[k].x()) - 100.0) < 1e-6;
-    EXPECT_LE(monitor_.evidence()[k], -two_points + 1e-9) << monitor_.aliases()[k].transpose();
+    EXPECT_LE(monitor_.evidence()[k], -two_points + std::log(3.0)) << monitor_.aliases()[k].transpose();
     if (one_spacing) {
-      EXPECT_NEAR(monitor_.evidence()[k], -two_points, 1e-9);
+      EXPECT_GE(monitor_.evidence()[k], -two_points - 0.05) << monitor_.aliases()[k].transpose();
     }
   }
   EXPECT_LT(a.probability, 1e-3);  // ruled out at the integrity risk
   EXPECT_FALSE(a.not_ruled_out);
   EXPECT_EQ(a.spread.norm(), 0.0);
+}
+
+TEST_F(AliasMonitorTest, ARateTakenAsKnownChargesEachPointItsPrior) {
+  // A prior worth a million points fixes the rate at dead_beacon_probability: each dark point
+  // and each false light then costs log(0.99 / 0.01).
+  config_.dead_beacon_prior_weight = 1e6;
+  monitor_.configure(config_, runway_.beacons);
+  for (int i = 0; i <= 25; ++i) frame(4.0 + 0.04 * i);
+  const double two_points = 2.0 * std::log(0.99 / 0.01);
+  for (size_t k = 0; k < monitor_.aliases().size(); ++k) {
+    if (std::abs(std::abs(monitor_.aliases()[k].x()) - 100.0) < 1e-6) {
+      EXPECT_NEAR(monitor_.evidence()[k], -two_points, 1e-3) << monitor_.aliases()[k].transpose();
+    }
+  }
+}
+
+TEST_F(AliasMonitorTest, WithAThirdOfTheBeaconsDarkTwoMoreDarkOnesAreNoProof) {
+  // Five of the sixteen beacons dead (the faults scenario's 30 %), none at the rows' ends: the
+  // pose one spacing on needs the same dark beacons and, beyond them, the nearest pair dark.
+  // Where beacons fail that often, two more failures are no proof: that alias must be kept and
+  // the covariance must reach it. A rate taken as 0.01 would rule it out at 1e-4.
+  std::vector<bool> lit;
+  for (const Eigen::Vector2d& b : runway_.beacons) {
+    const bool dead = std::abs(b.x() - 100.0) < 1.0 || (std::abs(b.x()) < 1.0 && b.y() < 0.0) ||
+                      (std::abs(b.x() - 200.0) < 1.0 && b.y() > 0.0) || (std::abs(b.x() - 300.0) < 1.0 && b.y() < 0.0);
+    lit.push_back(!dead);
+  }
+  auto oneSpacingOn = [&] {
+    for (size_t k = 0; k < monitor_.aliases().size(); ++k)
+      if (std::abs(monitor_.aliases()[k].x() - 100.0) < 1e-6) return monitor_.evidence()[k];
+    ADD_FAILURE() << "no alias one spacing on";
+    return 0.0;
+  };
+  AliasAssessment a;
+  for (int i = 0; i <= 25; ++i) a = frame(4.0 + 0.04 * i, lit);
+  EXPECT_GT(oneSpacingOn(), std::log(1e-3));  // above the integrity risk
+  EXPECT_TRUE(a.not_ruled_out);
+  EXPECT_GE(std::sqrt(a.spread(0, 0)), 100.0) << "the spread must reach the alias";
+
+  config_.dead_beacon_prior_weight = 1e6;
+  monitor_.configure(config_, runway_.beacons);
+  for (int i = 0; i <= 25; ++i) frame(4.0 + 0.04 * i, lit);
+  EXPECT_NEAR(oneSpacingOn(), -2.0 * std::log(0.99 / 0.01), 0.01);
+}
+
+TEST_F(AliasMonitorTest, AliasesLightOneByOneButHeavyTogetherAreCovered) {
+  // Every beacon lit: each alias keeps 1e-4 or less, together a few 1e-4. Against a risk above
+  // the heaviest alias but below their sum, the heaviest must be covered, not all let go.
+  AliasAssessment a;
+  for (int i = 0; i <= 25; ++i) a = frame(4.0 + 0.04 * i);
+  double heaviest = 0.0;
+  for (double e : monitor_.evidence()) heaviest = std::max(heaviest, std::exp(e) * (1.0 - a.probability));
+  ASSERT_LT(heaviest, 0.8 * a.probability) << "more than one alias must keep weight";
+  const double risk = 0.5 * (heaviest + a.probability);
+  const AliasAssessment together = frame(5.04, {}, {}, risk);  // the points' verdicts do not change
+  EXPECT_NEAR(together.probability, a.probability, 1e-12);
+  EXPECT_TRUE(together.not_ruled_out);
+  EXPECT_GE(std::sqrt(together.spread(0, 0)), 100.0);
+  double every_alias = 0.0;
+  for (const Eigen::Vector2d& d : monitor_.aliases()) every_alias += d.squaredNorm();
+  EXPECT_LT(together.spread.trace(), every_alias) << "the heaviest suffice; not every alias needs covering";
+  const AliasAssessment within = frame(5.08, {}, {}, 1.01 * a.probability);
+  EXPECT_FALSE(within.not_ruled_out);
+  EXPECT_EQ(within.spread.norm(), 0.0);
 }
 
 TEST_F(AliasMonitorTest, TheEvidenceHoldsWhileTheRowsEndsAreOutOfSight) {

@@ -14,8 +14,11 @@
  *  the frames a point becomes lit (a light in most looks) or dark. A pose is then as likely as
  *  its points say: each of its beacons found dark is a dead beacon, each lit point it has no
  *  beacon for a false light; the log-likelihood ratios weigh the aliases against the estimate.
- *  An alias that keeps more weight than the integrity risk widens the published covariance by
- *  its whole shift, and integrity is withheld while one does.
+ *  How often beacons fail is not known in advance (one in a hundred on a kept strip, a third on
+ *  a neglected one): its rate is integrated out under a Beta prior, so the dark beacons the
+ *  estimate itself needs tell how much a few more of them cost an alias.
+ *  While the aliases together keep more weight than the integrity risk, the heaviest of them
+ *  widen the published covariance by their whole shifts, and integrity is withheld.
  *
  *  Why points and not frames: the scene is static, so a dead beacon or a hot spot looks the same
  *  in every frame. Summed frame by frame, one dead beacon would be worth hundreds of nats and
@@ -45,11 +48,12 @@ struct AliasAssessment {
   /*! Posterior mass of all aliases together, equal priors: near 0 when the points rule them
    *  out, K/(K+1) before any point has been looked at. */
   double probability = 0.0;
-  /*! Whether some alias keeps more than the integrity risk. */
+  /*! Whether the aliases together keep more than the integrity risk. */
   bool not_ruled_out = false;
-  /*! sum of d d^T over the aliases not ruled out, runway x-y, m^2: the position is known only
-   *  up to their shifts, and 3 sigma must reach the farthest (a mixture's moment would not:
-   *  an alias of weight 0.01 adds 10 m of sigma at 100 m). */
+  /*! sum of d d^T over the aliases not ruled out (the heaviest, until the weight of the others
+   *  is at most the integrity risk), runway x-y, m^2: the position is known only up to their
+   *  shifts, and 3 sigma must reach the farthest (a mixture's moment would not: an alias of
+   *  weight 0.01 adds 10 m of sigma at 100 m). */
   Eigen::Matrix2d spread = Eigen::Matrix2d::Zero();
 };
 
@@ -66,9 +70,9 @@ class AliasMonitor {
   /*! One tracked frame: looks at the ground points from the estimate (\p position, \p yaw; the
    *  IMU's \p roll and \p pitch plus \p attitude_offset, as for a particle) through \p camera
    *  mounted at \p base_to_camera, against the frame's lights in \p field, and weighs the
-   *  aliases. \p match_radius_px: a light this close to a point is its light; an alias is ruled
-   *  out when its posterior weight is at most \p integrity_risk (1 - integrity/confidence).
-   *  No allocation. */
+   *  aliases. \p match_radius_px: a light this close to a point is its light. The heaviest
+   *  aliases are covered until those left out weigh at most \p integrity_risk together
+   *  (1 - integrity/confidence). No allocation. */
   AliasAssessment update(const Eigen::Vector3d& position, double yaw, double roll, double pitch,
                          const Eigen::Vector2d& attitude_offset, const CameraModel& camera,
                          const Eigen::Isometry3d& base_to_camera, const NearestLightField& field,
@@ -83,12 +87,14 @@ class AliasMonitor {
   double cost(size_t h) const;
 
   AliasConfig config_;
-  double dead_cost_ = 0.0, false_light_cost_ = 0.0;  // nats, from the configured probabilities
+  double dead_prior_ = 0.0, lit_prior_ = 0.0;  // the dead-beacon rate's Beta prior, in points
+  double log_false_light_ = 0.0, log_no_false_light_ = 0.0;
   std::vector<Eigen::Vector2d> aliases_;
   std::vector<Eigen::Vector2d> ground_points_;
   std::vector<std::vector<bool>> has_beacon_;  // [hypothesis][ground point]
   std::vector<int> looks_, lit_looks_;         // per ground point, since the last reset
   std::vector<double> evidence_;
+  std::vector<double> weight_;  // posterior weight per alias, scratch of update()
   BeaconLikelihood projection_;  // projects the ground points
   std::vector<Eigen::Vector2d> projected_;
   std::vector<bool> in_view_;

@@ -98,7 +98,8 @@ struct AliasConfig {
   int max_aliases = 6;                 // alias/max_aliases: the most overlapping shifts watched
   double resolution_px = 4.5;          // alias/resolution_px: a ground point this close to a nearer one is not looked at
   int min_looks = 5;                   // alias/min_looks: frames a point is looked at before it counts
-  double dead_beacon_probability = 0.01;  // alias/dead_beacon_probability: of a beacon being dark
+  double dead_beacon_probability = 0.01;  // alias/dead_beacon_probability: of a beacon being dark (prior mean)
+  double dead_beacon_prior_weight = 100.0;  // alias/dead_beacon_prior_weight: ground points the prior is worth
   double false_light_probability = 0.01;  // alias/false_light_probability: of a steady light where no beacon is
 };
 
