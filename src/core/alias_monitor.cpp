@@ -65,7 +65,14 @@ std::vector<Eigen::Vector2d> findLayoutAliases(const std::vector<Eigen::Vector2d
 }
 
 namespace {
-double logBeta(double a, double b) { return std::lgamma(a) + std::lgamma(b) - std::lgamma(a + b); }
+/*! log Gamma(x) for x > 0, by lgamma_r: std::lgamma writes the global signgam, and several
+ *  estimators may run in one nodelet manager's threads. */
+double logGamma(double x) {
+  int sign;
+  return lgamma_r(x, &sign);
+}
+/*! log B(a, b). */
+double logBeta(double a, double b) { return logGamma(a) + logGamma(b) - logGamma(a + b); }
 }  // namespace
 
 void AliasMonitor::configure(const AliasConfig& config, const std::vector<Eigen::Vector2d>& beacons) {
