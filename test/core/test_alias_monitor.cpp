@@ -90,6 +90,14 @@ class AliasMonitorTest : public ::testing::Test {
     return lit;
   }
 
+  /*! The evidence of the alias shifted by \p x m along the runway, as of the last frame. */
+  double evidenceOfShift(double x) const {
+    for (size_t k = 0; k < monitor_.aliases().size(); ++k)
+      if (std::abs(monitor_.aliases()[k].x() - x) < 1e-6) return monitor_.evidence()[k];
+    ADD_FAILURE() << "no alias shifted by " << x << " m";
+    return 0.0;
+  }
+
   AliasConfig config_;
   RunwayModel runway_ = test::makeRunway();
   CameraModel camera_ = test::makeCamera();
@@ -130,11 +138,7 @@ TEST_F(AliasMonitorTest, ARateTakenAsKnownChargesEachPointItsPrior) {
   monitor_.configure(config_, runway_.beacons);
   for (int i = 0; i <= 25; ++i) frame(4.0 + 0.04 * i);
   const double two_points = 2.0 * std::log(0.99 / 0.01);
-  for (size_t k = 0; k < monitor_.aliases().size(); ++k) {
-    if (std::abs(std::abs(monitor_.aliases()[k].x()) - 100.0) < 1e-6) {
-      EXPECT_NEAR(monitor_.evidence()[k], -two_points, 1e-3) << monitor_.aliases()[k].transpose();
-    }
-  }
+  for (double shift : {100.0, -100.0}) EXPECT_NEAR(evidenceOfShift(shift), -two_points, 1e-3) << shift;
 }
 
 TEST_F(AliasMonitorTest, WithAThirdOfTheBeaconsDarkTwoMoreDarkOnesAreNoProof) {
@@ -148,22 +152,16 @@ TEST_F(AliasMonitorTest, WithAThirdOfTheBeaconsDarkTwoMoreDarkOnesAreNoProof) {
                       (std::abs(b.x() - 200.0) < 1.0 && b.y() > 0.0) || (std::abs(b.x() - 300.0) < 1.0 && b.y() < 0.0);
     lit.push_back(!dead);
   }
-  auto oneSpacingOn = [&] {
-    for (size_t k = 0; k < monitor_.aliases().size(); ++k)
-      if (std::abs(monitor_.aliases()[k].x() - 100.0) < 1e-6) return monitor_.evidence()[k];
-    ADD_FAILURE() << "no alias one spacing on";
-    return 0.0;
-  };
   AliasAssessment a;
   for (int i = 0; i <= 25; ++i) a = frame(4.0 + 0.04 * i, lit);
-  EXPECT_GT(oneSpacingOn(), std::log(1e-3));  // above the integrity risk
+  EXPECT_GT(evidenceOfShift(100.0), std::log(1e-3));  // above the integrity risk
   EXPECT_TRUE(a.not_ruled_out);
   EXPECT_GE(std::sqrt(a.spread(0, 0)), 100.0) << "the spread must reach the alias";
 
   config_.dead_beacon_prior_weight = 1e6;
   monitor_.configure(config_, runway_.beacons);
   for (int i = 0; i <= 25; ++i) frame(4.0 + 0.04 * i, lit);
-  EXPECT_NEAR(oneSpacingOn(), -2.0 * std::log(0.99 / 0.01), 0.01);
+  EXPECT_NEAR(evidenceOfShift(100.0), -2.0 * std::log(0.99 / 0.01), 0.01);
 }
 
 TEST_F(AliasMonitorTest, AliasesLightOneByOneButHeavyTogetherAreCovered) {
