@@ -21,8 +21,11 @@ if ! dpkg-query -W -f='${Status}' libapriltag-dev 2>/dev/null | grep -q "install
 fi
 
 "$repo/scripts/setup.sh"
-# setup.sh configured the workspace (Release); the benchmark is not part of `all`.
-cmake --build "$ws/build" --target beacon_landing_benchmarks -- -j2 > "$ws/bench_build.log" 2>&1 ||
+# setup.sh configured the workspace (Release); the benchmark is not part of `all`. Configuring
+# again finds libapriltag-dev where the workspace was configured before it was installed.
+cmake "$ws/build" > "$ws/bench_build.log" 2>&1 ||
+  { tail -n 60 "$ws/bench_build.log"; echo "run_benchmarks: configure failed, log in $ws/bench_build.log"; exit 1; }
+cmake --build "$ws/build" --target beacon_landing_benchmarks -- -j2 >> "$ws/bench_build.log" 2>&1 ||
   { tail -n 60 "$ws/bench_build.log"; echo "run_benchmarks: build failed, log in $ws/bench_build.log"; exit 1; }
 exe=$(find "$ws/devel" "$ws/build" -name beacon_landing_benchmarks -type f -perm -u+x 2>/dev/null | head -n 1)
 [ -n "$exe" ] || { echo "run_benchmarks: beacon_landing_benchmarks not built (is libbenchmark-dev installed?)"; exit 1; }

@@ -82,6 +82,17 @@ BEACON_LANDING_AVX2 inline void loadLights(const double* lights, const LaneIndic
   *v = _mm256_unpackhi_pd(l02, l13);
 }
 
+/*! The squared distances from (\p u, \p v) to the lights \p index (lanes outside \p lanes read
+ *  light 0). */
+BEACON_LANDING_AVX2 inline __m256d squaredDistances(const double* lights, __m256i index, __m256i lanes, __m256d u,
+                                                    __m256d v) {
+  __m256d lu, lv;
+  loadLights(lights, lanesOf(narrow(_mm256_and_si256(index, lanes))), &lu, &lv);
+  lu = _mm256_sub_pd(lu, u);
+  lv = _mm256_sub_pd(lv, v);
+  return _mm256_add_pd(_mm256_mul_pd(lu, lu), _mm256_mul_pd(lv, lv));
+}
+
 /*! CameraModel::idealIsInImage() of the lanes in \p candidates. */
 BEACON_LANDING_AVX2 inline __m256d inImage(const CameraModel::VisibilityGrid& grid, __m256d candidates, __m256d u,
                                            __m256d v) {
@@ -142,19 +153,18 @@ BEACON_LANDING_AVX2 LaneQuery nearestLights(const NearestLightField& field, cons
     const __m256d lit = _mm256_and_pd(queried, _mm256_castsi256_pd(has_lights));
     if (_mm256_movemask_pd(lit) != 0) {
       const __m256i lit_mask = _mm256_castpd_si256(lit);
-      __m256d au, av, bu, bv;
-      loadLights(memo.lights, lanesOf(narrow(_mm256_and_si256(light, lit_mask))), &au, &av);
-      loadLights(memo.lights, lanesOf(narrow(_mm256_and_si256(other, lit_mask))), &bu, &bv);
-      au = _mm256_sub_pd(au, u);
-      av = _mm256_sub_pd(av, v);
-      bu = _mm256_sub_pd(bu, u);
-      bv = _mm256_sub_pd(bv, v);
-      const __m256d a2 = _mm256_add_pd(_mm256_mul_pd(au, au), _mm256_mul_pd(av, av));
-      const __m256d b2 = _mm256_add_pd(_mm256_mul_pd(bu, bu), _mm256_mul_pd(bv, bv));
-      const __m256d b_nearer = _mm256_cmp_pd(b2, a2, _CMP_LT_OQ);
-      const __m256d d2 = _mm256_blendv_pd(a2, b2, b_nearer);
+      __m256d d2 = squaredDistances(memo.lights, light, lit_mask, u, v);
+      __m256i nearer = light;
+      // Most fine cells have one light, stored twice: the second candidate only where a lane
+      // has two, with the same select as the portable code's.
+      const __m256i pair = _mm256_andnot_si256(_mm256_cmpeq_epi64(light, other), lit_mask);
+      if (_mm256_movemask_pd(_mm256_castsi256_pd(pair)) != 0) {
+        const __m256d b2 = squaredDistances(memo.lights, other, lit_mask, u, v);
+        const __m256d b_nearer = _mm256_cmp_pd(b2, d2, _CMP_LT_OQ);
+        d2 = _mm256_blendv_pd(d2, b2, b_nearer);
+        nearer = _mm256_blendv_epi8(light, other, _mm256_castpd_si256(b_nearer));
+      }
       const __m256d within = _mm256_and_pd(lit, _mm256_cmp_pd(d2, cap_sq, _CMP_LT_OQ));
-      const __m256i nearer = _mm256_blendv_epi8(light, other, _mm256_castpd_si256(b_nearer));
       result.d_sq = _mm256_blendv_pd(cap_sq, d2, within);
       result.light = _mm256_blendv_epi8(result.light, nearer, _mm256_castpd_si256(within));
     }

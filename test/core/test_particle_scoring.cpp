@@ -130,12 +130,18 @@ Coverage coverageOf(const Scene& scene, const ParticleSet& p) {
   return c;
 }
 
-int currentFineCellsWith(const NearestLightField& field, std::int16_t light) {
+/*! Fine cells resolved in the current build that satisfy \p holds. */
+template <typename Predicate>
+int currentFineCells(const NearestLightField& field, Predicate holds) {
   const NearestLightField::MemoView m = field.memoView();
   const int cells = m.fine_cols * m.rows * NearestLightField::kFinePerCell;
   int count = 0;
-  for (int i = 0; i < cells; ++i) count += m.fine[i].epoch == m.epoch && m.fine[i].light == light;
+  for (int i = 0; i < cells; ++i) count += m.fine[i].epoch == m.epoch && holds(m.fine[i]);
   return count;
+}
+
+int currentFineCellsWith(const NearestLightField& field, std::int16_t light) {
+  return currentFineCells(field, [light](const NearestLightField::FineCell& f) { return f.light == light; });
 }
 
 class ParticleScoring : public ::testing::Test {
@@ -168,6 +174,13 @@ TEST_F(ParticleScoring, AvxKernelGivesThePortableBits) {
         // The cases the lanes hand to the portable query, or settle themselves, all occurred.
         EXPECT_GT(currentFineCellsWith(scene.field, NearestLightField::kAmbiguous), 0);
         EXPECT_GT(currentFineCellsWith(scene.field, NearestLightField::kNoLight), 0);
+        // Cells of one light (which the lanes take without the second candidate) and of two.
+        EXPECT_GT(currentFineCells(scene.field, [](const NearestLightField::FineCell& f) {
+                    return f.light >= 0 && f.other == f.light;
+                  }), 0);
+        EXPECT_GT(currentFineCells(scene.field, [](const NearestLightField::FineCell& f) {
+                    return f.light >= 0 && f.other != f.light;
+                  }), 0);
         const Coverage c = coverageOf(scene, cloud);
         EXPECT_GT(c.behind, 100);
         EXPECT_GT(c.outside, 100);
