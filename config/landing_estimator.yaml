@@ -139,6 +139,13 @@ filter:
                             # near a beacon projected a few pixels off: on the simulated approaches
                             # beacons' lights stood at least 0.29 of that median, texture at most
                             # 0.11. 0 uses every light.
+  refine_max_blob_growth: 1.25  # default 1.25, 0 never. Close in (where the test above does not
+                            # run) a light whose blob radius exceeds, by more than this factor, what
+                            # the associated lights' radii give at its range (a robust straight line
+                            # of log radius against log range, at least 6 lights) is two blobs
+                            # merged, a hot spot into a beacon's, its centroid drawn aside: it is
+                            # left out of the fit. On clutter seed 4 such blobs stood 0.5-2.8 px off
+                            # with 1.7-3 times the area of their twin on the other row.
   refine_outlier_probability: 0.2  # default 0.2, 0 never. Far out (every associated beacon within
                             # 3x the nearest one's range, at least 7 of them) a light whose residual
                             # stands out of the other lights' scatter (an F test of the fit without

@@ -380,6 +380,7 @@ class LandingEstimator::Impl {
     options.min_associated = f.min_matched_beacons;
     options.min_relative_amplitude = f.refine_min_relative_amplitude;
     options.outlier_probability = f.refine_outlier_probability;
+    options.max_blob_growth = f.refine_max_blob_growth;
     refinement_ = refiner_.refine(prior, covariance, light_field_, lights_,
                                   fresh_range ? &range_ : nullptr, f.altimeter_sigma_m, options);
   }

@@ -26,6 +26,11 @@ constexpr double kMinResidualScalePx = 0.05;
 // ... and only while the farthest associated beacon is at most this many times as far as the
 // nearest (worstOutlier says why).
 constexpr double kMaxOutlierTestDepthRatio = 3.0;
+// The blob-size test (dropOversizedBlobs) fits its line to at least this many lights, and takes
+// slopes only between lights whose ranges differ by more than this in the logarithm: the two
+// beacons of a pair at the same range tell nothing of the slope.
+constexpr int kMinBlobTestLights = 6;
+constexpr double kMinBlobSlopeLogSpan = 0.05;
 constexpr double kSteps[6] = {kPositionStep, kPositionStep, kPositionStep, kAngleStep, kAngleStep, kAngleStep};
 
 Eigen::Isometry3d bodyPose(const PoseVector& p) {
@@ -49,6 +54,9 @@ void PoseRefiner::setGeometry(const CameraModel& camera, const Eigen::Isometry3d
   beacons_ = beacons;
   association_.assign(beacons.size(), -1);
   associated_amplitudes_.reserve(beacons.size());
+  for (auto* v : {&blob_log_depth_, &blob_log_radius_}) v->reserve(beacons.size());
+  blob_beacon_.reserve(beacons.size());
+  blob_scratch_.reserve(beacons.size() * beacons.size() / 2 + beacons.size());
 }
 
 int PoseRefiner::associate(const Eigen::Isometry3d& prior_view, const NearestLightField& field,
@@ -90,7 +98,61 @@ int PoseRefiner::associate(const Eigen::Isometry3d& prior_view, const NearestLig
     if (a >= 0 && lights.amplitude[static_cast<size_t>(a)] < floor) a = -1;
     associated += a >= 0;
   }
+  if (options.max_blob_growth > 0.0) associated -= dropOversizedBlobs(prior_view, lights, options);
   return associated;
+}
+
+int PoseRefiner::dropOversizedBlobs(const Eigen::Isometry3d& prior_view, const FrameLights& lights,
+                                    const Options& options) const {
+  // A blob's radius falls with its range, about as a power of it. A hot spot merged into a
+  // beacon's blob makes the blob larger than its range gives and draws its centroid aside: on
+  // clutter seed 4's short final by 0.5-2.8 px, with 1.7-3 times the area of the same beacon's
+  // twin on the other row, while every honest light stood within 0.2 px. The line
+  // log radius = a + b log range is fitted robustly (Theil-Sen: the median of the pairwise
+  // slopes, then the median offset). Far out the residual test judges the lights instead
+  // (worstOutlier), and there every blob is a few pixels.
+  blob_log_depth_.clear();
+  blob_log_radius_.clear();
+  blob_beacon_.clear();
+  double min_depth = std::numeric_limits<double>::infinity(), max_depth = 0.0;
+  for (size_t b = 0; b < beacons_.size(); ++b) {
+    if (association_[b] < 0) continue;
+    const double depth = (prior_view * Eigen::Vector3d(beacons_[b].x(), beacons_[b].y(), 0.0)).z();
+    const double radius = lights.radius_px[static_cast<size_t>(association_[b])];
+    if (!(depth >= kMinDepthM) || !(radius > 0.0)) continue;
+    blob_log_depth_.push_back(std::log(depth));
+    blob_log_radius_.push_back(std::log(radius));
+    blob_beacon_.push_back(static_cast<int>(b));
+    min_depth = std::min(min_depth, depth);
+    max_depth = std::max(max_depth, depth);
+  }
+  const size_t n = blob_beacon_.size();
+  if (n < static_cast<size_t>(kMinBlobTestLights) || max_depth <= kMaxOutlierTestDepthRatio * min_depth) return 0;
+  auto median = [this]() {
+    const auto middle = blob_scratch_.begin() + static_cast<std::ptrdiff_t>(blob_scratch_.size() / 2);
+    std::nth_element(blob_scratch_.begin(), middle, blob_scratch_.end());
+    return *middle;
+  };
+  blob_scratch_.clear();
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = i + 1; j < n; ++j) {
+      const double span = blob_log_depth_[j] - blob_log_depth_[i];
+      if (std::abs(span) > kMinBlobSlopeLogSpan) blob_scratch_.push_back((blob_log_radius_[j] - blob_log_radius_[i]) / span);
+    }
+  }
+  if (blob_scratch_.empty()) return 0;
+  const double slope = median();
+  blob_scratch_.clear();
+  for (size_t i = 0; i < n; ++i) blob_scratch_.push_back(blob_log_radius_[i] - slope * blob_log_depth_[i]);
+  const double offset = median();
+  const double max_excess = std::log(options.max_blob_growth);
+  int dropped = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (blob_log_radius_[i] - slope * blob_log_depth_[i] - offset <= max_excess) continue;
+    association_[static_cast<size_t>(blob_beacon_[i])] = -1;
+    ++dropped;
+  }
+  return dropped;
 }
 
 Eigen::Isometry3d PoseRefiner::runwayToCamera(const PoseVector& pose) const {

@@ -52,6 +52,19 @@ class PoseRefinerTest : public ::testing::Test {
     for (Eigen::Vector2d& l : lights_.ideal) l += Eigen::Vector2d(noise(random), noise(random));
   }
 
+  /*! Blob radii falling with range as a camera's do: kLightRadiusPx at 300 m, times
+   *  (300 m / range)^0.8. */
+  void blobsShrinkingWithRange() {
+    size_t light = 0;
+    for (const Eigen::Vector2d& b : beacons_) {
+      Eigen::Vector2d pixel;
+      if (!project(b, &pixel)) continue;
+      const double range = (runwayToCamera() * Eigen::Vector3d(b.x(), b.y(), 0.0)).z();
+      lights_.radius_px[light++] = kLightRadiusPx * std::pow(300.0 / range, 0.8);
+    }
+    ASSERT_EQ(light, lights_.size());
+  }
+
   static PoseRefiner::Options withoutOutlierTest() {
     PoseRefiner::Options options;
     options.outlier_probability = 0.0;
@@ -213,6 +226,42 @@ TEST_F(PoseRefinerTest, LeavesTheOutlierTestToLightsAlike) {
   addCentroidNoise(0.05);
   lights_.ideal[2] += Eigen::Vector2d(0.6, -0.5);
   const RefinementResult r = refine(perturbedPrior());
+  ASSERT_TRUE(r.converged);
+  EXPECT_EQ(r.associated, static_cast<int>(lights_.size()));
+}
+
+// Close in a hot spot merged into a beacon's blob makes the blob larger than its range gives and
+// draws its centroid aside: the light is left out, and the others' fit is the truth. The
+// near blobs, the largest, are kept: they are as large as their range gives.
+TEST_F(PoseRefinerTest, LeavesOutABlobLargerThanItsRangeGivesCloseIn) {
+  blobsShrinkingWithRange();
+  lights_.radius_px[2] *= 1.5;
+  lights_.ideal[2] += Eigen::Vector2d(0.8, -0.6);
+  const RefinementResult r = refine(perturbedPrior(), withoutOutlierTest());
+  EXPECT_EQ(r.associated, static_cast<int>(lights_.size()) - 1);
+  expectTruth(r);
+
+  PoseRefiner::Options keep = withoutOutlierTest();
+  keep.max_blob_growth = 0.0;
+  const RefinementResult pulled = refine(perturbedPrior(), keep);
+  ASSERT_TRUE(pulled.converged);
+  EXPECT_EQ(pulled.associated, static_cast<int>(lights_.size()));
+  EXPECT_GT((pulled.pose.head<3>() - truth_.head<3>()).norm(), 0.05) << "the merged light must pull the fit";
+}
+
+TEST_F(PoseRefinerTest, KeepsBlobsAsLargeAsTheirRangeGives) {
+  blobsShrinkingWithRange();
+  const RefinementResult r = refine(perturbedPrior(), withoutOutlierTest());
+  EXPECT_EQ(r.associated, static_cast<int>(lights_.size()));
+  expectTruth(r);
+}
+
+// Far out every blob is a few pixels and the residual test judges the lights: the size test
+// leaves them alone.
+TEST_F(PoseRefinerTest, LeavesBlobSizesAloneFarOut) {
+  lookFromFarOut();
+  lights_.radius_px[2] *= 2.0;
+  const RefinementResult r = refine(perturbedPrior(), withoutOutlierTest());
   ASSERT_TRUE(r.converged);
   EXPECT_EQ(r.associated, static_cast<int>(lights_.size()));
 }

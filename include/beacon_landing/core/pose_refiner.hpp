@@ -45,6 +45,10 @@ class PoseRefiner {
      *  (filter/refine_outlier_probability; 0: never). */
     double outlier_probability = 0.2;
     int max_outliers = 3;  // at most this many dropped per frame
+    /*! Where the outlier test does not run (close in), a light whose blob radius exceeds what
+     *  the associated lights' radii give at its range by more than this factor is left out
+     *  (filter/refine_max_blob_growth; 0: never). */
+    double max_blob_growth = 1.25;
     int min_associated = 4;
     int iterations = 5;
   };
@@ -65,6 +69,9 @@ class PoseRefiner {
    *  the number of beacons associated. */
   int associate(const Eigen::Isometry3d& prior_view, const NearestLightField& field, const FrameLights& lights,
                  const Options& options) const;
+  /*! Leaves out of association_ the beacons whose light is larger than its range gives (see
+   *  Options::max_blob_growth); returns how many. */
+  int dropOversizedBlobs(const Eigen::Isometry3d& prior_view, const FrameLights& lights, const Options& options) const;
   /*! The runway-to-camera transform of \p pose: one per pose, not per beacon (its rotation
    *  takes three sines and cosines). */
   Eigen::Isometry3d runwayToCamera(const PoseVector& pose) const;
@@ -104,6 +111,9 @@ class PoseRefiner {
   mutable std::vector<int> association_;
   mutable std::vector<int> claimants_;  // per light: beacons that fall on it
   mutable std::vector<double> associated_amplitudes_;
+  // Per associated beacon: log range, log blob radius, their pairwise slopes (dropOversizedBlobs).
+  mutable std::vector<double> blob_log_depth_, blob_log_radius_, blob_scratch_;
+  mutable std::vector<int> blob_beacon_;
 };
 
 }  // namespace beacon_landing
