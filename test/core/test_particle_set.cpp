@@ -56,3 +56,33 @@ TEST(ParticleSet, MomentsUseCircularYaw) {
   EXPECT_NEAR(m.position.x(), 2.0, 1e-12);
   EXPECT_NEAR(m.pose_covariance(0, 0), 1.0, 1e-12);
 }
+
+TEST(ParticleSet, MomentsOverTheModeLeaveOutTheOtherModeAndParticlesOfNoWeight) {
+  // Seven particles (the sums run in groups of lanes: the last group is a partial one): four in
+  // the heavy mode, two at the alias 100 m on, one of no weight whose state is not finite.
+  ParticleSet p;
+  p.resize(7);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  p.x = {0.0, 1.0, 2.0, 3.0, 100.0, 101.0, nan};
+  p.y = {0.0, 2.0, 0.0, 2.0, 0.0, 0.0, nan};
+  p.z = {10.0, 10.0, 12.0, 12.0, 10.0, 10.0, nan};
+  p.yaw = {0.1, 0.1, 0.1, 0.1, 0.0, 0.0, nan};
+  p.speed = {20.0, 20.0, 20.0, 20.0, 20.0, 20.0, nan};
+  p.roll_offset = {0.01, -0.01, 0.01, -0.01, 0.0, 0.0, nan};
+  p.weight = {0.2, 0.2, 0.2, 0.2, 0.1, 0.1, 0.0};
+  const CloudMoments m = p.moments(40.0);
+  EXPECT_NEAR(m.mode_mass, 0.8, 1e-12);
+  EXPECT_NEAR(m.position.x(), 1.5, 1e-12);
+  EXPECT_NEAR(m.position.y(), 1.0, 1e-12);
+  EXPECT_NEAR(m.position.z(), 11.0, 1e-12);
+  EXPECT_NEAR(m.yaw, 0.1, 1e-12);
+  EXPECT_NEAR(m.velocity.x(), 20.0, 1e-12);  // track and climb 0: along x, whatever the yaw
+  EXPECT_NEAR(m.pose_covariance(0, 0), 1.25, 1e-12);  // x: 0..3
+  EXPECT_NEAR(m.pose_covariance(1, 1), 1.0, 1e-12);
+  EXPECT_NEAR(m.pose_covariance(0, 1), 0.5, 1e-12);
+  EXPECT_NEAR(m.pose_covariance(0, 2), 1.0, 1e-12);  // x and z rise together
+  EXPECT_NEAR(m.attitude_offset_covariance(0, 0), 1e-4, 1e-15);
+  EXPECT_TRUE(m.pose_covariance.allFinite());
+  EXPECT_TRUE(m.velocity_covariance.allFinite());
+  EXPECT_EQ(m.pose_covariance, m.pose_covariance.transpose());
+}
