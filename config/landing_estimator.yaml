@@ -95,7 +95,9 @@ filter:
   heading_max_age_s: 0.2    # default 0.2 s. Older magnetometer readings are not used.
   # Lifecycle.
   lost_timeout_s: 1.0       # default 1 s without usable beacons -> LOST.
-  min_matched_beacons: 3    # default 3. Fewer matched beacons: the frame is not usable.
+  min_matched_beacons: 3    # default 3. Fewer matched beacons, or fewer distinct lights under the
+                            # matched ones (a pose far behind matches several far beacons to one
+                            # light): the frame is not usable.
   min_matched_ratio: 0.5    # default 0.5 of the visible beacons nearest the camera, as many as
                             # lights were detected (far out only the nearest few are bright enough),
                             # matched for a usable frame.

@@ -30,6 +30,7 @@ void BeaconLikelihood::setBeacons(const std::vector<Eigen::Vector2d>& beacons) {
   beacons_ = beacons;
   const size_t n = beacons.size();
   for (auto* v : {&beacon_x_, &beacon_y_}) v->resize(n);
+  match_lights_.reserve(n);
   for (size_t b = 0; b < n; ++b) {
     beacon_x_[b] = beacons[b].x();
     beacon_y_[b] = beacons[b].y();
@@ -153,17 +154,23 @@ BeaconMatch BeaconLikelihood::match(const NearestLightField& field, const Eigen:
   BeaconMatch m;
   double sum = 0.0;
   match_by_depth_.clear();
+  match_lights_.clear();
   for (size_t b = 0; b < ideal.size(); ++b) {
     if (!visible[b]) continue;
     ++m.visible;
-    const double d = field.distance(ideal[b].x(), ideal[b].y());
-    const bool matched = d <= match_radius_px;
+    int light = -1;
+    const double d = field.nearest(ideal[b].x(), ideal[b].y(), &light);
+    const bool matched = light >= 0 && d <= match_radius_px;
     if (matched) {
       ++m.matched;
       sum += d;
+      match_lights_.push_back(light);
     }
     match_by_depth_.emplace_back(match_depth_[b], matched);
   }
+  std::sort(match_lights_.begin(), match_lights_.end());
+  m.matched_lights =
+      static_cast<int>(std::unique(match_lights_.begin(), match_lights_.end()) - match_lights_.begin());
   m.mean_matched_distance_px = m.matched > 0 ? sum / m.matched : 0.0;
   m.nearest = std::min(m.visible, field.lightCount());
   std::nth_element(match_by_depth_.begin(), match_by_depth_.begin() + m.nearest, match_by_depth_.end());

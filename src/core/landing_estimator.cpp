@@ -441,7 +441,7 @@ class LandingEstimator::Impl {
 
   bool isUsable(const BeaconMatch& m) const {
     const FilterConfig& f = config_.filter;
-    return m.matched >= f.min_matched_beacons && m.nearest_matched >= f.min_matched_ratio * m.nearest;
+    return m.matched_lights >= f.min_matched_beacons && m.nearest_matched >= f.min_matched_ratio * m.nearest;
   }
 
   /*! While initialising, the horizontal box within filter/prior_gate_sigmas of the INS prior

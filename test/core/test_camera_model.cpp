@@ -149,7 +149,7 @@ TEST(CameraModel, StrongBarrelLensPastItsFoldBuilds) {
   }
 }
 
-TEST(BeaconLikelihood, MatchCountsTheNearestBeaconsAsManyAsThereAreLights) {
+TEST(BeaconLikelihood, MatchCountsTheNearestBeaconsAsManyAsThereAreLightsAndTheLightsMatched) {
   const CameraModel camera = test::makeCamera(false);
   const Eigen::Isometry3d base_to_camera = test::makeBaseToCamera();
   const RunwayModel runway = test::makeRunway();
@@ -183,13 +183,30 @@ TEST(BeaconLikelihood, MatchCountsTheNearestBeaconsAsManyAsThereAreLights) {
   EXPECT_EQ(truth.matched, 4);
   EXPECT_EQ(truth.nearest, 4);
   EXPECT_EQ(truth.nearest_matched, 4);
+  EXPECT_EQ(truth.matched_lights, 4);
   // Four lights where the farthest beacons project: as many matches or more (far beacons lie
   // within pixels of each other), none of them near.
   const NearestLightField far_lit = fieldOf({by_depth.end() - 4, by_depth.end()});
   const BeaconMatch far = likelihood.match(far_lit, pose.position, pose.yaw, Eigen::Vector2d::Zero(), 3.0);
   EXPECT_GE(far.matched, 4);
+  EXPECT_LE(far.matched_lights, 4);
   EXPECT_EQ(far.nearest, 4);
   EXPECT_EQ(far.nearest_matched, 0);
+  // One light between the two beacons that project nearest each other (far ones, a row's):
+  // two beacons matched, one light.
+  size_t first = by_depth[0], second = by_depth[1];
+  for (size_t a : by_depth)
+    for (size_t b : by_depth)
+      if (a != b && (ideal[a] - ideal[b]).norm() < (ideal[first] - ideal[second]).norm()) {
+        first = a;
+        second = b;
+      }
+  ASSERT_LT((ideal[first] - ideal[second]).norm(), 5.0);
+  NearestLightField one_light;
+  one_light.build({0.5 * (ideal[first] + ideal[second])}, lo.x(), lo.y(), size.x(), size.y(), 48.0);
+  const BeaconMatch shared = likelihood.match(one_light, pose.position, pose.yaw, Eigen::Vector2d::Zero(), 3.0);
+  EXPECT_GE(shared.matched, 2);
+  EXPECT_EQ(shared.matched_lights, 1);
   // More lights than visible beacons (hot spots in the top corner): every visible beacon counts.
   const NearestLightField all_lit = fieldOf(by_depth, 3);
   const BeaconMatch cluttered = likelihood.match(all_lit, pose.position, pose.yaw, Eigen::Vector2d::Zero(), 3.0);

@@ -35,6 +35,10 @@ struct LikelihoodParameters {
 struct BeaconMatch {
   int visible = 0;
   int matched = 0;
+  /*! The distinct lights the matched beacons fall on. Far beacons lie within pixels of each
+   *  other, so a wrong pose far behind can match several of them to one light: on the rollout
+   *  past a short layout's end, two lights held a pose 600 m behind as matching six beacons. */
+  int matched_lights = 0;
   double mean_matched_distance_px = 0.0;
   /*! The visible beacons nearest the camera, as many as there are lights (or all visible ones),
    *  and how many of them matched. Far out a wide-angle lens has every beacon in view while
@@ -100,6 +104,7 @@ class BeaconLikelihood {
   mutable std::vector<bool> match_visible_;
   mutable std::vector<double> match_depth_;
   mutable std::vector<std::pair<double, bool>> match_by_depth_;  // (depth, matched) of the visible beacons
+  mutable std::vector<int> match_lights_;  // the light of each matched beacon
 };
 
 }  // namespace beacon_landing

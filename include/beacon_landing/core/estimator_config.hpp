@@ -54,7 +54,7 @@ struct FilterConfig {
   double heading_sigma_deg = 5.0;     // filter/heading_sigma_deg: magnetometer heading likelihood
   double heading_max_age_s = 0.2;     // filter/heading_max_age_s
   double lost_timeout_s = 1.0;        // filter/lost_timeout_s: no usable beacons this long -> LOST
-  int min_matched_beacons = 3;        // filter/min_matched_beacons: fewer matched -> frame not usable
+  int min_matched_beacons = 3;        // filter/min_matched_beacons: fewer matched (or lights matched) -> not usable
   double min_matched_ratio = 0.5;     // filter/min_matched_ratio: of the nearest visible beacons, to call a frame usable
   double prior_gate_sigmas = 3.0;     // filter/prior_gate_sigmas: while initialising, a pose farther from the prior is not usable
   double match_radius_px = 3.0;       // filter/match_radius_px: a beacon within this of a light is matched
