@@ -94,7 +94,8 @@ filter:
   heading_sigma_deg: 5.0    # default 5 deg, magnetometer heading likelihood.
   heading_max_age_s: 0.2    # default 0.2 s. Older magnetometer readings are not used.
   # Lifecycle.
-  lost_timeout_s: 1.0       # default 1 s without usable beacons -> LOST.
+  lost_timeout_s: 1.0       # default 1 s without usable beacons -> LOST. Also the longest the position
+                            # smoother coasts on the IMU through tracked frames without a fix.
   min_matched_beacons: 3    # default 3. Fewer matched beacons, or fewer distinct lights under the
                             # matched ones (a pose far behind matches several far beacons to one
                             # light): the frame is not usable.

@@ -278,7 +278,7 @@ class LandingEstimator::Impl {
     updateLifecycle(image.stamp, match, imu_timed_out);
     refine(image.stamp, imu_ypr, attitude.roll_pitch_variance, match);
     assessAliases(imu_ypr);
-    smooth(image.stamp);
+    smooth(image.stamp, imu_ypr);
 
     if (ess < config_.filter.resample_ess_ratio * particles_.size()) {
       particles_.resampleSystematic(&rng_);
@@ -412,28 +412,38 @@ class LandingEstimator::Impl {
     options.acceleration_noise_m2ps3 = f.smoother_acceleration_noise_m2ps3;
     options.diffusion_m2ps = f.smoother_diffusion_m2ps;
     options.measured_acceleration_noise_m2ps3 = f.smoother_measured_acceleration_noise_m2ps3;
+    options.max_coast_s = f.lost_timeout_s;
     return options;
   }
 
-  /*! Fuses the refined position into the smoothed one; without a refinement there is nothing to
-   *  smooth and the next one starts afresh. */
-  void smooth(double stamp) {
-    if (!config_.filter.smooth_position || !refinement_.converged) {
+  /*! Fuses the refined position into the smoothed one. A tracked frame without a refinement
+   *  (too few beacons matched for a moment, the first frames of a blackout) coasts the smoother,
+   *  for at most filter/lost_timeout_s after the last fix; past that, or once not tracking, the
+   *  next refinement starts it afresh. */
+  void smooth(double stamp, const YawPitchRoll& attitude) {
+    if (!config_.filter.smooth_position) {
       smoother_.reset();
       return;
     }
     // The accelerometer's mean since the last smoothed frame, turned into the runway frame with
-    // the fix's attitude (the IMU's heading may be degrees off; the fix's is not). A specific
-    // force far from 1 g is no aircraft on approach or rollout (an IMU that fills zeros for an
-    // acceleration it does not have; a hard touchdown's spike): that frame goes unaided.
+    // the fix's attitude (the IMU's heading may be degrees off; the fix's is not), or without a
+    // fix the cloud's. A specific force far from 1 g is no aircraft on approach or rollout (an
+    // IMU that fills zeros for an acceleration it does not have; a hard touchdown's spike):
+    // that frame goes unaided.
     const PoseVector& p = refinement_.pose;  // x y z yaw pitch roll
+    const Eigen::Matrix3d runway_from_base =
+        refinement_.converged ? rotationFromYawPitchRoll(p(3), p(4), p(5))
+                              : rotationFromYawPitchRoll(moments_.yaw, attitude.pitch + moments_.attitude_offset.y(),
+                                                         attitude.roll + moments_.attitude_offset.x());
     Eigen::Vector3d specific_force_base, acceleration;
     const bool measured = smoother_.active() &&
                           imu_.meanSpecificForce(smoother_.stamp(), stamp, &specific_force_base) &&
                           std::abs(specific_force_base.norm() / kStandardGravity - 1.0) < 0.5;
-    if (measured) {
-      acceleration = rotationFromYawPitchRoll(p(3), p(4), p(5)) * specific_force_base -
-                     Eigen::Vector3d(0.0, 0.0, kStandardGravity);
+    if (measured) acceleration = runway_from_base * specific_force_base - Eigen::Vector3d(0.0, 0.0, kStandardGravity);
+    if (!refinement_.converged) {
+      if (state_ != EstimatorState::kTracking || !smoother_.coast(stamp, measured ? &acceleration : nullptr))
+        smoother_.reset();
+      return;
     }
     smoother_.update(stamp, moments_.velocity, moments_.velocity_covariance, p.head<3>(),
                      refinement_.covariance.topLeftCorner<3, 3>(), measured ? &acceleration : nullptr);
@@ -569,6 +579,13 @@ class LandingEstimator::Impl {
       cov(3, 3) = moments_.attitude_offset_covariance(0, 0) + roll_pitch_variance;
       cov(4, 4) = moments_.attitude_offset_covariance(1, 1) + roll_pitch_variance;
       cov(3, 4) = cov(4, 3) = moments_.attitude_offset_covariance(0, 1);
+      // A smoother that coasted through this frame (smooth()) knows the position better than the
+      // cloud's mean; the covariance stays the cloud's and must reach that mean too.
+      if (config_.filter.smooth_position && smoother_.active() && smoother_.stamp() == stamp) {
+        r->pose.position = smoother_.position();
+        const Eigen::Vector3d disagreement = smoother_.position() - moments_.position;
+        cov.topLeftCorner<3, 3>() += disagreement * disagreement.transpose();
+      }
     }
     // An alias not ruled out at the integrity risk is part of the uncertainty.
     cov.topLeftCorner<2, 2>() += alias_.spread;

@@ -7,7 +7,7 @@ namespace beacon_landing {
 void PositionSmoother::restart(double stamp, const Eigen::Vector3d& velocity, const Eigen::Matrix3d& velocity_covariance,
                                const Eigen::Vector3d& fix, const Eigen::Matrix3d& fix_covariance) {
   active_ = true;
-  stamp_ = stamp;
+  stamp_ = last_fix_stamp_ = stamp;
   outliers_in_a_row_ = 0;
   const bool velocity_known = velocity.allFinite() && velocity_covariance.allFinite();
   state_ << fix, (velocity_known ? velocity : Eigen::Vector3d::Zero());
@@ -18,14 +18,9 @@ void PositionSmoother::restart(double stamp, const Eigen::Vector3d& velocity, co
       velocity_known ? velocity_covariance : Eigen::Matrix3d(Eigen::Matrix3d::Identity() * 1e4);
 }
 
-void PositionSmoother::update(double stamp, const Eigen::Vector3d& velocity, const Eigen::Matrix3d& velocity_covariance,
-                              const Eigen::Vector3d& fix, const Eigen::Matrix3d& fix_covariance,
-                              const Eigen::Vector3d* acceleration) {
+bool PositionSmoother::predict(double stamp, const Eigen::Vector3d* acceleration) {
   const double dt = stamp - stamp_;
-  if (!active_ || !(dt > 0.0) || dt > options_.max_gap_s || !fix.allFinite() || !fix_covariance.allFinite()) {
-    restart(stamp, velocity, velocity_covariance, fix, fix_covariance);
-    return;
-  }
+  if (!active_ || !(dt > 0.0) || dt > options_.max_gap_s) return false;
   stamp_ = stamp;
   // x' = F x + G a with F = [I dt*I; 0 I], G = [dt^2/2 I; dt I]; the white acceleration's
   // Q = q [dt^3/3 dt^2/2; dt^2/2 dt].
@@ -43,7 +38,22 @@ void PositionSmoother::update(double stamp, const Eigen::Vector3d& velocity, con
   covariance_.topRightCorner<3, 3>().diagonal().array() += q * dt * dt / 2.0;
   covariance_.bottomLeftCorner<3, 3>().diagonal().array() += q * dt * dt / 2.0;
   covariance_.bottomRightCorner<3, 3>().diagonal().array() += q * dt;
+  return true;
+}
 
+bool PositionSmoother::coast(double stamp, const Eigen::Vector3d* acceleration) {
+  if (!(stamp - last_fix_stamp_ <= options_.max_coast_s) || !predict(stamp, acceleration)) active_ = false;
+  return active_;
+}
+
+void PositionSmoother::update(double stamp, const Eigen::Vector3d& velocity, const Eigen::Matrix3d& velocity_covariance,
+                              const Eigen::Vector3d& fix, const Eigen::Matrix3d& fix_covariance,
+                              const Eigen::Vector3d* acceleration) {
+  if (!fix.allFinite() || !fix_covariance.allFinite() || !predict(stamp, acceleration)) {
+    restart(stamp, velocity, velocity_covariance, fix, fix_covariance);
+    return;
+  }
+  last_fix_stamp_ = stamp;
   // The fix observes the position: H = [I 0].
   const Eigen::Matrix3d innovation_covariance = covariance_.topLeftCorner<3, 3>() + fix_covariance;
   const Eigen::LLT<Eigen::Matrix3d> llt(innovation_covariance);

@@ -198,6 +198,10 @@ TEST(LandingEstimator, DeclaresLostInABlackoutAndRecovers) {
   for (size_t i = 0; i < run.stamps.size(); ++i) {
     const double t = run.stamps[i];
     if (t > 7.5 && t < 8.0) sigma_before = run.sigmas[i];
+    // The blackout's first second, still tracking: the smoother coasts on the IMU.
+    if (t >= 8.0 && t < 9.0 && run.states[i] == EstimatorState::kTracking) {
+      EXPECT_LT(run.position_errors[i], 0.3) << "at t = " << t;
+    }
     if (t > 10.0 && t < 10.5) {
       lost_in_blackout |= run.states[i] == EstimatorState::kLost;
       sigma_late_blackout = run.sigmas[i];

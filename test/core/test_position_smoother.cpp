@@ -1,6 +1,6 @@
 // The position smoother: it averages independent fixes, follows the motion with a velocity of its
-// own (not the cloud's), coasts through a short run of outliers, and restarts on a persistent
-// jump (a new lock) or after a gap.
+// own (not the cloud's), coasts through a short run of outliers and through frames without a fix,
+// and restarts on a persistent jump (a new lock) or after a gap.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -144,4 +144,43 @@ TEST(PositionSmoother, FollowsBrakingWithTheMeasuredAcceleration) {
 }
 
 }  // namespace
+// A frame without a fix (too few beacons for a refinement) coasts on the smoother's own velocity
+// and the measured acceleration, the covariance growing, for at most max_coast_s after the last
+// fix and max_gap_s after the last frame.
+TEST(PositionSmoother, CoastsThroughFramesWithoutAFixForABoundedTime) {
+  PositionSmootherOptions options;
+  options.max_gap_s = 0.5;
+  options.max_coast_s = 0.62;
+  PositionSmoother smoother(options);
+  EXPECT_FALSE(smoother.coast(0.0)) << "nothing to coast on before the first fix";
+  const Eigen::Matrix3d fix_covariance = Eigen::Matrix3d::Identity() * 0.01;
+  double t = 0.0;
+  for (int k = 0; k < 100; ++k, t += kFrameS) smoother.update(t, kVelocity, kNoVelocityError, truthAt(t), fix_covariance);
+  const double last_fix = t - kFrameS;
+  const double sigma_at_fix = std::sqrt(smoother.covariance().trace());
+  // Braking at 2 m/s^2, measured: the prediction follows it.
+  const Eigen::Vector3d braking(-2.0, 0.0, 0.0);
+  for (int k = 1; k <= 10; ++k) ASSERT_TRUE(smoother.coast(last_fix + k * kFrameS, &braking));
+  const double coasted = 10 * kFrameS;
+  const Eigen::Vector3d expected = truthAt(last_fix) + kVelocity * coasted + 0.5 * braking * coasted * coasted;
+  EXPECT_LT((smoother.position() - expected).norm(), 0.02);
+  EXPECT_NEAR(smoother.stamp(), last_fix + coasted, 1e-9);
+  EXPECT_GT(std::sqrt(smoother.covariance().trace()), sigma_at_fix) << "coasting must grow the covariance";
+  // Frames on, until max_coast_s after the last fix: then the smoother gives up.
+  int more = 0;
+  while (smoother.coast(smoother.stamp() + kFrameS) && more < 100) ++more;
+  EXPECT_EQ(more, 5) << "0.4 s coasted, then 0.2 s more of the 0.62 s";
+  EXPECT_FALSE(smoother.active());
+  // A frame beyond max_gap_s of the last one, soon after a fix: no coasting across it either.
+  for (int k = 0; k < 5; ++k, t += kFrameS) smoother.update(t, kVelocity, kNoVelocityError, truthAt(t), fix_covariance);
+  EXPECT_FALSE(smoother.coast(t - kFrameS + 0.55));
+  EXPECT_FALSE(smoother.active());
+  // The next fix starts it afresh there.
+  EXPECT_FALSE(smoother.coast(10.0));
+  const Eigen::Vector3d new_lock = truthAt(10.0) + Eigen::Vector3d(3.0, 0.0, 0.0);
+  smoother.update(10.0, kVelocity, kNoVelocityError, new_lock, fix_covariance);
+  EXPECT_TRUE(smoother.active());
+  EXPECT_LT((smoother.position() - new_lock).norm(), 1e-9);
+}
+
 }  // namespace beacon_landing

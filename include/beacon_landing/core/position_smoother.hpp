@@ -37,6 +37,9 @@ struct PositionSmootherOptions {
   int restart_after_outliers = 12;
   /*! Frames further apart than this restart the filter. */
   double max_gap_s = 0.5;
+  /*! coast() gives up this long after the last fix: dead reckoning bridges a moment without
+   *  beacons, not a loss (the estimator passes filter/lost_timeout_s). */
+  double max_coast_s = 1.0;
 };
 
 class PositionSmoother {
@@ -53,6 +56,13 @@ class PositionSmoother {
               const Eigen::Vector3d& fix, const Eigen::Matrix3d& fix_covariance,
               const Eigen::Vector3d* acceleration = nullptr);
 
+  /*! Predicts to \p stamp without a fix, for a frame that has none (too few beacons matched
+   *  for a refinement): the position coasts on the filter's velocity and the measured
+   *  \p acceleration (null: constant velocity), its covariance grown. Returns false, the filter
+   *  inactive, when it was inactive, \p stamp lies beyond max_gap_s of its last frame or beyond
+   *  max_coast_s of its last fix. */
+  bool coast(double stamp, const Eigen::Vector3d* acceleration = nullptr);
+
   bool active() const { return active_; }
   double stamp() const { return stamp_; }
 
@@ -64,12 +74,16 @@ class PositionSmoother {
   using Vector6d = Eigen::Matrix<double, 6, 1>;
   using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
+  /*! The prediction step to \p stamp; false when the filter must restart instead (inactive, not
+   *  later, or beyond max_gap_s). */
+  bool predict(double stamp, const Eigen::Vector3d* acceleration);
   void restart(double stamp, const Eigen::Vector3d& velocity, const Eigen::Matrix3d& velocity_covariance,
                const Eigen::Vector3d& fix, const Eigen::Matrix3d& fix_covariance);
 
   PositionSmootherOptions options_;
   bool active_ = false;
   double stamp_ = 0.0;
+  double last_fix_stamp_ = 0.0;  // of the last update() with a fix
   int outliers_in_a_row_ = 0;
   Vector6d state_ = Vector6d::Zero();  // position, velocity (runway frame)
   Matrix6d covariance_ = Matrix6d::Identity();
