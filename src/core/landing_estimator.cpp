@@ -431,15 +431,18 @@ class LandingEstimator::Impl {
     // IMU that fills zeros for an acceleration it does not have; a hard touchdown's spike):
     // that frame goes unaided.
     const PoseVector& p = refinement_.pose;  // x y z yaw pitch roll
-    const Eigen::Matrix3d runway_from_base =
-        refinement_.converged ? rotationFromYawPitchRoll(p(3), p(4), p(5))
-                              : rotationFromYawPitchRoll(moments_.yaw, attitude.pitch + moments_.attitude_offset.y(),
-                                                         attitude.roll + moments_.attitude_offset.x());
     Eigen::Vector3d specific_force_base, acceleration;
     const bool measured = smoother_.active() &&
                           imu_.meanSpecificForce(smoother_.stamp(), stamp, &specific_force_base) &&
                           std::abs(specific_force_base.norm() / kStandardGravity - 1.0) < 0.5;
-    if (measured) acceleration = runway_from_base * specific_force_base - Eigen::Vector3d(0.0, 0.0, kStandardGravity);
+    if (measured) {
+      const Eigen::Matrix3d runway_from_base =
+          refinement_.converged
+              ? rotationFromYawPitchRoll(p(3), p(4), p(5))
+              : rotationFromYawPitchRoll(moments_.yaw, attitude.pitch + moments_.attitude_offset.y(),
+                                         attitude.roll + moments_.attitude_offset.x());
+      acceleration = runway_from_base * specific_force_base - Eigen::Vector3d(0.0, 0.0, kStandardGravity);
+    }
     if (!refinement_.converged) {
       if (state_ != EstimatorState::kTracking || !smoother_.coast(stamp, measured ? &acceleration : nullptr))
         smoother_.reset();

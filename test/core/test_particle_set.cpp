@@ -58,8 +58,8 @@ TEST(ParticleSet, MomentsUseCircularYaw) {
 }
 
 TEST(ParticleSet, MomentsOverTheModeLeaveOutTheOtherModeAndParticlesOfNoWeight) {
-  // Seven particles (the sums run in groups of lanes: the last group is a partial one): four in
-  // the heavy mode, two at the alias 100 m on, one of no weight whose state is not finite.
+  // Seven particles: four in the heavy mode, two at the alias 100 m on, one of no weight whose
+  // state is not finite (a NaN likelihood leaves a particle weight 0).
   ParticleSet p;
   p.resize(7);
   const double nan = std::numeric_limits<double>::quiet_NaN();

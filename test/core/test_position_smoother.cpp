@@ -143,7 +143,6 @@ TEST(PositionSmoother, FollowsBrakingWithTheMeasuredAcceleration) {
   EXPECT_LT(std::abs(mean_error[1]), 0.5 * mean_error[0]);
 }
 
-}  // namespace
 // A frame without a fix (too few beacons for a refinement) coasts on the smoother's own velocity
 // and the measured acceleration, the covariance growing, for at most max_coast_s after the last
 // fix and max_gap_s after the last frame.
@@ -183,4 +182,5 @@ TEST(PositionSmoother, CoastsThroughFramesWithoutAFixForABoundedTime) {
   EXPECT_LT((smoother.position() - new_lock).norm(), 1e-9);
 }
 
+}  // namespace
 }  // namespace beacon_landing
