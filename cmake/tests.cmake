@@ -6,6 +6,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_beacon_detector.cpp
     test/core/test_nearest_light_field.cpp
     test/core/test_fast_sincos.cpp
+    test/core/test_fast_exp.cpp
     test/core/test_fast_random.cpp
     test/core/test_particle_set.cpp
     test/core/test_motion_model.cpp

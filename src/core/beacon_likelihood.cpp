@@ -29,11 +29,15 @@ void BeaconLikelihood::prepare(const CameraModel& camera, const Eigen::Isometry3
 void BeaconLikelihood::setBeacons(const std::vector<Eigen::Vector2d>& beacons) {
   beacons_ = beacons;
   const size_t n = beacons.size();
-  for (auto* v : {&beacon_x_, &beacon_y_}) v->resize(n);
+  for (auto* v : {&beacon_u_, &beacon_v_}) v->resize(n);
   match_lights_.reserve(n);
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& b : beacons) centre += b / static_cast<double>(n);
+  centre_x_ = centre.x();
+  centre_y_ = centre.y();
   for (size_t b = 0; b < n; ++b) {
-    beacon_x_[b] = beacons[b].x();
-    beacon_y_[b] = beacons[b].y();
+    beacon_u_[b] = static_cast<float>(beacons[b].x() - centre_x_);
+    beacon_v_[b] = static_cast<float>(beacons[b].y() - centre_y_);
   }
 }
 
@@ -42,63 +46,63 @@ namespace {
 BEACON_LANDING_VECTOR_CLONES
 void scoreParticles(const scoring::ScoringInputs& in, ParticleSet* particles) {
   const NearestLightField& field = *in.field;
-  const CameraModel& camera = *in.camera;
+  const CameraModel::VisibilityGrid grid = in.camera->visibilityGrid();
+  const float* lights = field.singleLights();
   const LikelihoodParameters& lp = *in.parameters;
-  const double cap = field.cap();
-  // An unseen beacon is scored at the cap: sqrt(cap * cap) == cap in IEEE arithmetic, so it
-  // costs exactly the cost of the cap.
-  const double cap_sq = cap * cap;
+  const scoring::SingleConstants k = scoring::singleConstants(field, lp);
   // The reverse term covers the strongest lights only (one bit each); the field is built from
   // the strongest first, so these are lights 0..63.
   const int claimable = std::min(field.lightCount(), 64);
-  const double radius_sq = lp.match_radius_px * lp.match_radius_px;
-  const double p = lp.p_px, q = lp.q;
   const int n = particles->size();
   // The beacons go in chunks through stack arrays: the compiler then knows that their stores
   // leave the field and the camera alone, and keeps those in registers across the lookups.
   constexpr int kChunk = 16;
-  double depth[kChunk], u[kChunk], v[kChunk], d_sq[kChunk];
+  float depth[kChunk], u[kChunk], v[kChunk], d_sq[kChunk];
   for (int i = 0; i < n; ++i) {
-    double h[9];
+    double h_double[9];
     scoring::particleHomography(*in.basis, particles->x[i], particles->y[i], particles->z[i],
-                                particles->yaw[i], particles->roll_offset[i], particles->pitch_offset[i], h);
-    double total = 0.0;  // summed in beacon order, as a scalar loop would
+                                particles->yaw[i], particles->roll_offset[i], particles->pitch_offset[i], h_double);
+    scoring::centreHomography(in.centre_x, in.centre_y, h_double);
+    float h[9];
+    for (int e = 0; e < 9; ++e) h[e] = static_cast<float>(h_double[e]);
+    float total = 0.0f;  // summed in beacon order, as a scalar loop would
     std::uint64_t claimed = 0;
     for (int first = 0; first < in.beacon_count; first += kChunk) {
       const int count = std::min(kChunk, in.beacon_count - first);
-      const double* bx = in.beacon_x + first;
-      const double* by = in.beacon_y + first;
+      const float* bu = in.beacon_u + first;
+      const float* bv = in.beacon_v + first;
       // Three stages: the projections and the robust costs are branch-free loops the compiler
       // vectorises; only the lookups in between branch. A beacon behind the camera gets a
       // meaningless projection in stage 1 that stage 2 never reads.
       for (int b = 0; b < count; ++b) {
-        const double w = h[6] * bx[b] + h[7] * by[b] + h[8];
-        const double inv_w = 1.0 / w;
+        const float w = h[6] * bu[b] + h[7] * bv[b] + h[8];
+        const float inv_w = 1.0f / w;
         depth[b] = w;
-        u[b] = (h[0] * bx[b] + h[1] * by[b] + h[2]) * inv_w;
-        v[b] = (h[3] * bx[b] + h[4] * by[b] + h[5]) * inv_w;
+        u[b] = (h[0] * bu[b] + h[1] * bv[b] + h[2]) * inv_w;
+        v[b] = (h[3] * bu[b] + h[4] * bv[b] + h[5]) * inv_w;
       }
       for (int b = 0; b < count; ++b) {
-        d_sq[b] = cap_sq;
-        if (!(depth[b] >= scoring::kMinDepthM) || !camera.idealIsInImage(u[b], v[b])) continue;
+        d_sq[b] = k.cap_sq;
+        if (!(depth[b] >= k.min_depth) || !scoring::idealIsInImage(grid, u[b], v[b])) continue;
         int light;
-        d_sq[b] = field.nearestSquared(u[b], v[b], &light);
+        field.nearestSquared(u[b], v[b], &light);  // which light, exactly; its distance below
+        d_sq[b] = scoring::squaredDistanceToLight(lights, k.cap_sq, u[b], v[b], &light);
         // Branch-free: whether a beacon claims its light is data-dependent and mispredicts.
-        const bool claims = (d_sq[b] <= radius_sq) & (static_cast<unsigned>(light) < 64u);
+        const bool claims = (d_sq[b] <= k.radius_sq) & (static_cast<unsigned>(light) < 64u);
         claimed |= std::uint64_t{claims} << (static_cast<unsigned>(light) & 63u);
       }
-      if (q == 1.0) {
+      if (k.q == 1.0f) {
         for (int b = 0; b < count; ++b) {
-          const double d = std::sqrt(d_sq[b]);
-          d_sq[b] = d / (d + p);  // now the cost
+          const float d = std::sqrt(d_sq[b]);
+          d_sq[b] = d / (d + k.p);  // now the cost
         }
       } else {
-        for (int b = 0; b < count; ++b) d_sq[b] = scoring::robustCost(std::sqrt(d_sq[b]), p, q);
+        for (int b = 0; b < count; ++b) d_sq[b] = scoring::robustCost(std::sqrt(d_sq[b]), k.p, k.q);
       }
       for (int b = 0; b < count; ++b) total += d_sq[b];
     }
     const int unexplained = claimable - scoring::bitCount(claimed);
-    particles->log_weight[i] -= lp.gain * (total + lp.unexplained_light_cost * unexplained);
+    particles->log_weight[i] -= lp.gain * (static_cast<double>(total) + lp.unexplained_light_cost * unexplained);
   }
 }
 
@@ -115,8 +119,9 @@ bool BeaconLikelihood::kernelAvailable(Kernel kernel) {
 
 void BeaconLikelihood::accumulate(const NearestLightField& field, const LikelihoodParameters& lp,
                                   ParticleSet* particles, Kernel kernel) const {
-  const scoring::ScoringInputs inputs{&basis_, camera_, &field, &lp, beacon_x_.data(), beacon_y_.data(),
-                                      static_cast<int>(beacons_.size())};
+  const scoring::ScoringInputs inputs{&basis_,          camera_,           &field,
+                                      &lp,              centre_x_,         centre_y_,
+                                      beacon_u_.data(), beacon_v_.data(), static_cast<int>(beacons_.size())};
 #if BEACON_LANDING_HAS_AVX2_KERNEL
   if (kernel != Kernel::kScalar && kernelAvailable(Kernel::kAvx2)) {
     scoring::scoreParticlesAvx2(inputs, particles);

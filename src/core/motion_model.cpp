@@ -15,12 +15,15 @@ namespace {
 // particles out of impossible corners of the state space.
 constexpr double kMaxClimbRad = degToRad(30.0);
 
-/*! The deviates of predict()'s movement and offsets for a block of particles. */
+/*! The deviates of predict()'s random walks, movement and offsets for a block of particles,
+ *  drawn in this order, field by field. */
 struct MotionNoise {
   static constexpr int kBlock = 256;
-  static constexpr int kPerParticle = 9;  // yaw, track, climb, speed, then the five below
-  double drawn[kPerParticle * kBlock];  // in the generator's order, particle by particle
+  double yaw[kBlock], track[kBlock], climb[kBlock], speed[kBlock];
   double x[kBlock], y[kBlock], z[kBlock], roll[kBlock], pitch[kBlock];
+  void draw(int count, FastRandom* rng) {
+    for (double* field : {yaw, track, climb, speed, x, y, z, roll, pitch}) rng->gaussians(field, count);
+  }
 };
 // roughen()'s deviates per particle (x, y, z, yaw, roll and pitch offsets) and its block.
 constexpr int kRougheningDeviates = 6;
@@ -74,19 +77,13 @@ void MotionModel::predict(double dt, double yaw_change, double noise_scale, Part
   MotionNoise noise;
   for (int first = 0; first < n; first += MotionNoise::kBlock) {
     const int count = std::min(MotionNoise::kBlock, n - first);
-    rng->gaussians(noise.drawn, MotionNoise::kPerParticle * count);
+    noise.draw(count, rng);
     for (int k = 0; k < count; ++k) {
       const int i = first + k;
-      const double* drawn = noise.drawn + MotionNoise::kPerParticle * k;
-      p->yaw[i] = wrapAngle(p->yaw[i] + yaw_change + yaw_sigma * drawn[0]);
-      p->track[i] = wrapAngle(p->track[i] + yaw_change + track_sigma * drawn[1]);
-      p->climb[i] = std::clamp(p->climb[i] + climb_sigma * drawn[2], -kMaxClimbRad, kMaxClimbRad);
-      p->speed[i] = std::max(0.0, p->speed[i] + speed_sigma * drawn[3]);
-      noise.x[k] = drawn[4];
-      noise.y[k] = drawn[5];
-      noise.z[k] = drawn[6];
-      noise.roll[k] = drawn[7];
-      noise.pitch[k] = drawn[8];
+      p->yaw[i] = wrapAngle(p->yaw[i] + yaw_change + yaw_sigma * noise.yaw[k]);
+      p->track[i] = wrapAngle(p->track[i] + yaw_change + track_sigma * noise.track[k]);
+      p->climb[i] = std::clamp(p->climb[i] + climb_sigma * noise.climb[k], -kMaxClimbRad, kMaxClimbRad);
+      p->speed[i] = std::max(0.0, p->speed[i] + speed_sigma * noise.speed[k]);
     }
     const MovementStep step{dt, position_sigma, offset_decay, offset_sigma, offset_bound};
     moveParticles(step, noise, count, p->speed.data() + first, p->climb.data() + first, p->track.data() + first,

@@ -16,9 +16,10 @@ constexpr double kMinCellPx = 4.0;
 // cap / cell <= kCellsPerCap: never more than 2 kMaxReach + 1 (build()'s per-axis arrays,
 // reserve()'s candidates).
 constexpr int kMaxReach = static_cast<int>(kCellsPerCap) + 2;
-// A query point may sit this far outside its fine cell by rounding of the cell arithmetic; the
-// sole-light test allows for it.
-constexpr double kFineMarginPx = 1e-6;
+// A query point may sit this far outside its fine cell by rounding of the cell arithmetic (the
+// AVX2 particle kernel's is in single precision: below 1e-4 px within 2000 px of the origin);
+// the sole-light test allows for it.
+constexpr double kFineMarginPx = 1e-3;
 // Cells beyond the cap by less than this are still visited by build(): rounding of the cell
 // arithmetic must not drop a candidate.
 constexpr double kReachMarginCells = 1e-6;
@@ -49,6 +50,7 @@ void NearestLightField::reserve(size_t max_lights) {
   const size_t side = 2 * static_cast<size_t>(kMaxReach) + 1;
   const size_t max_candidates = max_lights * side * side;
   lights_.reserve(max_lights);
+  single_lights_.reserve(2 * max_lights);
   if (candidates_.size() < max_candidates) candidates_.resize(max_candidates);
   blocks_.reserve(max_candidates);
 }
@@ -64,15 +66,20 @@ void NearestLightField::build(const std::vector<Eigen::Vector2d>& lights, double
   cols_ = std::max(1, static_cast<int>(std::ceil(width / cell_)));
   rows_ = std::max(1, static_cast<int>(std::ceil(height / cell_)));
   lights_.assign(lights.begin(), lights.end());
+  single_lights_.resize(2 * lights_.size());
+  for (size_t i = 0; i < lights_.size(); ++i) {
+    single_lights_[2 * i] = static_cast<float>(lights_[i].x());
+    single_lights_[2 * i + 1] = static_cast<float>(lights_[i].y());
+  }
   const size_t cells = static_cast<size_t>(cols_) * rows_;
   fine_cols_ = cols_ * kFinePerCell;
   fine_cell_ = cell_ / kFinePerCell;
   memo_enabled_ = lights_.size() <= static_cast<size_t>(INT16_MAX);
-  const size_t fine_cells = cells * kFinePerCell * kFinePerCell + 1;  // + MemoView's padding
+  const size_t fine_cells = cells * kFinePerCell * kFinePerCell;
   // A new epoch invalidates every fine cell at once; when the counter wraps, the stale stamps
   // are cleared so that none of them can pass for current.
   if (++epoch_ == 0 || fine_.size() != fine_cells) {
-    fine_.assign(fine_cells, FineCell{0, kAmbiguous, kAmbiguous});
+    fine_.assign(fine_cells, FineCell{0.0f, 0.0f, 0, kAmbiguous, kAmbiguous, 0});
     epoch_ = 1;
   }
   bound_sq_.assign(cells, cap_sq_);
@@ -225,6 +232,8 @@ void NearestLightField::resolveFineCell(int fine, FineCell* f) const {
   }
   f->light = static_cast<std::int16_t>(winner);
   f->other = static_cast<std::int16_t>(rival >= 0 ? rival : winner);
+  f->u = single_lights_[2 * static_cast<size_t>(winner)];
+  f->v = single_lights_[2 * static_cast<size_t>(winner) + 1];
 }
 
 }  // namespace beacon_landing

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "beacon_landing/core/fast_exp.hpp"
 #include "beacon_landing/core/fast_sincos.hpp"
 #include "beacon_landing/core/geometry.hpp"
 #include "beacon_landing/core/vector_clones.hpp"
@@ -39,6 +40,13 @@ inline void addOuter(double weight, const double (&d)[N], double (&sum)[N][N]) {
   for (int r = 0; r < N; ++r)
     for (int c = 0; c < N; ++c) sum[r][c] += wd[r] * d[c];
 }
+
+/*! values[i] = e^(values[i] - shift) for values at most \p shift, 0 for NaN (vectorised). */
+BEACON_LANDING_VECTOR_CLONES
+void exponentials(int n, double shift, double* __restrict values) {
+  for (int i = 0; i < n; ++i) values[i] = fastExpNonPositive(values[i] - shift);
+}
+
 }  // namespace
 
 void ParticleSet::resize(int count) {
@@ -49,6 +57,7 @@ void ParticleSet::resize(int count) {
   candidate_weight_.assign(count, 0.0);
   for (auto* v : {&velocity_x_, &velocity_y_, &velocity_z_, &yaw_sin_, &yaw_cos_}) v->assign(count, 0.0);
   picks_.assign(count, 0);
+  covered_count_.assign(count + 1, 0);
 }
 
 double ParticleSet::essAt(double temperature, std::vector<double>* out) const {
@@ -67,11 +76,8 @@ double ParticleSet::essAt(double temperature, std::vector<double>* out) const {
   }
   double sum = 0.0;
   if (std::isfinite(max_log)) {
-    for (int i = 0; i < n; ++i) {
-      const double w = std::exp((*out)[i] - max_log);
-      (*out)[i] = std::isfinite(w) ? w : 0.0;
-      sum += (*out)[i];
-    }
+    exponentials(n, max_log, out->data());
+    for (int i = 0; i < n; ++i) sum += (*out)[i];
   }
   if (!(sum > 0.0)) {
     std::fill(out->begin(), out->end(), 1.0 / n);
@@ -106,13 +112,23 @@ double ParticleSet::temperatureForEss(double min_ess) const {
 void ParticleSet::resampleSystematic(FastRandom* rng) {
   const int n = size();
   const double step = 1.0 / n;
-  double target = rng->uniform() * step;
-  double cumulative = weight[0];
+  // Target i, at (offset + i) / n, takes the first source whose cumulative weight reaches it.
+  // Without a branch per target (the classic two-pointer walk mispredicts about once per
+  // particle): source j covers the first covered_j = floor(n C_j - offset) + 1 targets, so
+  // target i takes the number of sources before the last whose covered_j <= i, a running sum
+  // of a histogram of the covered_j. NaN lands in the last bin and picks no earlier source.
+  const double offset = rng->uniform();
+  std::fill(covered_count_.begin(), covered_count_.end(), 0);
+  double cumulative = 0.0;
+  for (int j = 0; j + 1 < n; ++j) {
+    cumulative += weight[j];
+    const double covered = std::min(static_cast<double>(n), cumulative * n - offset + 1.0);
+    ++covered_count_[covered > 0.0 ? static_cast<size_t>(covered) : 0];
+  }
   int source = 0;
   for (int i = 0; i < n; ++i) {
-    while (target > cumulative && source < n - 1) cumulative += weight[++source];
+    source += covered_count_[i];
     picks_[i] = source;
-    target += step;
   }
   std::vector<double>* state[kStateFields] = {&x, &y, &z, &yaw, &track, &climb, &speed, &roll_offset, &pitch_offset};
   for (int f = 0; f < kStateFields; ++f) {

@@ -1,8 +1,11 @@
 // The kernels of BeaconLikelihood::accumulate must give the same bits: random clouds on a
-// synthetic frame, scored by the AVX2 kernel and by the portable one.
+// synthetic frame, scored by the AVX2 kernel and by the portable one. Their single precision
+// must give the costs that the paper's formula gives in double precision.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -28,8 +31,12 @@ struct Scene {
   std::vector<Eigen::Vector2d> lights;
   NearestLightField field;
 
-  /*! The beacons' true projections plus \p clutter uniform lights over the ideal image. */
-  Scene(bool distorted, int clutter, std::mt19937* rng) : camera(test::makeCamera(distorted)) {
+  /*! The beacons' true projections plus \p clutter uniform lights over the ideal image; the
+   *  runway frame's origin \p offset away from the beacons' (the same frame, moved). */
+  Scene(bool distorted, int clutter, std::mt19937* rng, const Eigen::Vector2d& offset = Eigen::Vector2d::Zero())
+      : camera(test::makeCamera(distorted)) {
+    for (Eigen::Vector2d& b : runway.beacons) b += offset;
+    truth.position.head<2>() += offset;
     likelihood.setBeacons(runway.beacons);
     likelihood.prepare(camera, base_to_camera, truth.roll, truth.pitch);
     std::vector<Eigen::Vector2d> ideal;
@@ -142,6 +149,54 @@ int currentFineCells(const NearestLightField& field, Predicate holds) {
 
 int currentFineCellsWith(const NearestLightField& field, std::int16_t light) {
   return currentFineCells(field, [light](const NearestLightField::FineCell& f) { return f.light == light; });
+}
+
+/*! The log-weight change of particle \p i by the paper's formula, in double precision and the
+ *  plainest form: every beacon projected, the distance to its nearest light (the cap when it
+ *  is not in view), d / (d + P), and the reverse term over the claimed lights. */
+double referenceLogWeightChange(const Scene& scene, const ParticleSet& p, int i, const LikelihoodParameters& lp) {
+  std::vector<Eigen::Vector2d> ideal;
+  std::vector<bool> visible;
+  scene.likelihood.project({p.x[i], p.y[i], p.z[i]}, p.yaw[i], {p.roll_offset[i], p.pitch_offset[i]}, &ideal,
+                           &visible);
+  double total = 0.0;
+  std::uint64_t claimed = 0;
+  for (size_t b = 0; b < ideal.size(); ++b) {
+    int light = -1;
+    const double d = visible[b] ? scene.field.nearest(ideal[b].x(), ideal[b].y(), &light) : scene.field.cap();
+    total += d / (d + lp.p_px);
+    if (light >= 0 && light < 64 && d <= lp.match_radius_px) claimed |= std::uint64_t{1} << light;
+  }
+  int claimed_count = 0;
+  for (; claimed != 0; claimed &= claimed - 1) ++claimed_count;
+  const int unexplained = std::min(scene.field.lightCount(), 64) - claimed_count;
+  return -lp.gain * (total + lp.unexplained_light_cost * unexplained);
+}
+
+TEST(ParticleScoringPrecision, SinglePrecisionCostsMatchDoublePrecision) {
+  std::mt19937 rng(13);
+  const LikelihoodParameters lp;
+  // The runway frame where the test builds it, and 100 km away: the single-precision kernels
+  // must not lose the beacons to the frame's offset.
+  for (const Eigen::Vector2d& offset : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(1e5, -7e4)}) {
+    for (bool distorted : {false, true}) {
+      Scene scene(distorted, 30, &rng, offset);
+      scene.buildField();
+      const ParticleSet cloud = randomCloud(scene.truth, 2001, &rng);
+      for (const Kernel kernel : {Kernel::kScalar, Kernel::kAuto}) {
+        ParticleSet scored = cloud;
+        scene.likelihood.accumulate(scene.field, lp, &scored, kernel);
+        double worst = 0.0;
+        for (int i = 0; i < cloud.size(); ++i) {
+          const double change = scored.log_weight[i] - cloud.log_weight[i];
+          worst = std::max(worst, std::abs(change - referenceLogWeightChange(scene, cloud, i, lp)));
+        }
+        // A 1e-3 px error in a distance moves its cost by at most 1e-3.
+        EXPECT_LT(worst, 1e-3) << (distorted ? "distorted" : "pinhole") << " camera, offset " << offset.transpose()
+                               << ", kernel " << static_cast<int>(kernel);
+      }
+    }
+  }
 }
 
 class ParticleScoring : public ::testing::Test {

@@ -61,7 +61,7 @@ class BeaconLikelihood {
   double pitch() const { return pitch_; }
 
   /*! The implementations of accumulate(), which give the same bits: kAuto is the fastest the
-   *  CPU runs, kScalar the portable loop (vector_clones.hpp), kAvx2 four particles at a time
+   *  CPU runs, kScalar the portable loop (vector_clones.hpp), kAvx2 eight particles at a time
    *  (particle_scoring.hpp). */
   enum class Kernel { kAuto, kScalar, kAvx2 };
   /*! Whether this build and CPU run \p kernel; accumulate() takes kScalar for one that they do not. */
@@ -95,7 +95,10 @@ class BeaconLikelihood {
 
  private:
   std::vector<Eigen::Vector2d> beacons_;
-  std::vector<double> beacon_x_, beacon_y_;  // the beacons again, one array per coordinate
+  // The beacons again for the kernels (particle_scoring.hpp): less their centre, one array per
+  // coordinate, in single precision.
+  double centre_x_ = 0.0, centre_y_ = 0.0;
+  std::vector<float> beacon_u_, beacon_v_;
   const CameraModel* camera_ = nullptr;
   double roll_ = 0.0, pitch_ = 0.0;
   ProjectionBasis basis_;

@@ -7,9 +7,18 @@
  *  ample for a particle filter's process noise.
  */
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+
+// gaussians() turns whole draws into deviates eight at a time where the CPU has AVX2.
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+#define BEACON_LANDING_HAS_AVX2_DEVIATES 1
+#include <immintrin.h>
+#else
+#define BEACON_LANDING_HAS_AVX2_DEVIATES 0
+#endif
 
 namespace beacon_landing {
 
@@ -41,7 +50,7 @@ class FastRandom {
     const std::uint32_t bits = static_cast<std::uint32_t>(spare_bits_ & 0xFFFFu);
     spare_bits_ >>= 16;
     --spare_count_;
-    return deviate(quantiles(), bits);
+    return deviate(segments(), bits);
   }
 
   /*! \p count deviates into \p out: the same as \p count calls of gaussian() in a row, but
@@ -49,7 +58,20 @@ class FastRandom {
   void gaussians(double* out, int count) {
     int k = 0;
     for (; k < count && spare_count_ > 0; ++k) out[k] = gaussian();
-    const std::array<float, kQuantiles + 1>& q = quantiles();
+    const Segments& q = segments();
+#if BEACON_LANDING_HAS_AVX2_DEVIATES
+    static const bool avx2 = __builtin_cpu_supports("avx2");
+    if (avx2) {
+      // The draws first, into a block, then their deviates in lanes.
+      std::uint64_t draws[kBlockDraws];
+      while (count - k >= 8) {
+        const int pairs = std::min(kBlockDraws, (count - k) / 4) / 2;
+        for (int d = 0; d < 2 * pairs; ++d) draws[d] = next();
+        deviatesAvx2(q, draws, pairs, out + k);
+        k += 8 * pairs;
+      }
+    }
+#endif
     for (; k + 4 <= count; k += 4) {
       const std::uint64_t bits = next();
       for (int j = 0; j < 4; ++j) out[k + j] = deviate(q, static_cast<std::uint32_t>((bits >> (16 * j)) & 0xFFFFu));
@@ -59,13 +81,47 @@ class FastRandom {
 
  private:
   static constexpr int kQuantiles = 4096;
+  using Segments = std::array<float, 2 * kQuantiles>;
+  static constexpr int kBlockDraws = 64;  // even: the lanes take two draws at a time
 
   /*! The deviate of 16 random bits: 12 pick the quantile, 4 the point between it and the next. */
-  static double deviate(const std::array<float, kQuantiles + 1>& q, std::uint32_t bits) {
-    const std::uint32_t index = bits >> 4;
+  static double deviate(const Segments& segments, std::uint32_t bits) {
+    const float* segment = segments.data() + 2 * (bits >> 4);
     const float fraction = (static_cast<float>(bits & 15u) + 0.5f) * (1.0f / 16.0f);
-    return q[index] + fraction * (q[index + 1] - q[index]);
+    return segment[0] + fraction * segment[1];
   }
+
+#if BEACON_LANDING_HAS_AVX2_DEVIATES
+  /*! deviate() of the sixteen-bit fields of 2 \p pairs draws, in order (the low field of a draw
+   *  first, as x86 stores it), by the same operations in lanes: the same bits. A segment is one
+   *  8-byte load (a gather was slower). */
+  __attribute__((target("avx2"))) static void deviatesAvx2(const Segments& segments, const std::uint64_t* draws,
+                                                           int pairs, double* out) {
+    const float* table = segments.data();
+    const __m256i low_bits = _mm256_set1_epi32(15);
+    const __m256 half = _mm256_set1_ps(0.5f), sixteenth = _mm256_set1_ps(1.0f / 16.0f);
+    for (int p = 0; p < pairs; ++p) {
+      const __m256i bits = _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(draws + 2 * p)));
+      alignas(32) std::int32_t index[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(index), _mm256_srli_epi32(bits, 4));
+      // Lanes 0, 1, 4, 5 and 2, 3, 6, 7: the even elements are then the quantiles of lanes 0 to
+      // 7, the odd ones the steps.
+      auto two = [table](std::int32_t a, std::int32_t b) {
+        const __m128 low = _mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(table + 2 * a));
+        return _mm_loadh_pi(low, reinterpret_cast<const __m64*>(table + 2 * b));
+      };
+      const __m256 first = _mm256_set_m128(two(index[4], index[5]), two(index[0], index[1]));
+      const __m256 second = _mm256_set_m128(two(index[6], index[7]), two(index[2], index[3]));
+      const __m256 quantile = _mm256_shuffle_ps(first, second, _MM_SHUFFLE(2, 0, 2, 0));
+      const __m256 step = _mm256_shuffle_ps(first, second, _MM_SHUFFLE(3, 1, 3, 1));
+      const __m256 fraction =
+          _mm256_mul_ps(_mm256_add_ps(_mm256_cvtepi32_ps(_mm256_and_si256(bits, low_bits)), half), sixteenth);
+      const __m256 d = _mm256_add_ps(quantile, _mm256_mul_ps(fraction, step));
+      _mm256_storeu_pd(out + 8 * p, _mm256_cvtps_pd(_mm256_castps256_ps128(d)));
+      _mm256_storeu_pd(out + 8 * p + 4, _mm256_cvtps_pd(_mm256_extractf128_ps(d, 1)));
+    }
+  }
+#endif
 
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
@@ -81,10 +137,11 @@ class FastRandom {
     return result;
   }
 
-  /*! Quantiles of the standard normal at (k + 0.5) / (kQuantiles + 1), by bisection on erfc. */
-  static const std::array<float, kQuantiles + 1>& quantiles() {
-    static const std::array<float, kQuantiles + 1> table = [] {
-      std::array<float, kQuantiles + 1> t{};
+  /*! Quantiles q_k of the standard normal at (k + 0.5) / (kQuantiles + 1), by bisection on
+   *  erfc, as the segments (q_k, q_k+1 - q_k). */
+  static const Segments& segments() {
+    static const Segments table = [] {
+      std::array<float, kQuantiles + 1> q{};
       for (int k = 0; k <= kQuantiles; ++k) {
         const double p = (k + 0.5) / (kQuantiles + 1.0);
         double lo = -10.0, hi = 10.0;
@@ -92,7 +149,12 @@ class FastRandom {
           const double mid = 0.5 * (lo + hi);
           (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
         }
-        t[static_cast<size_t>(k)] = static_cast<float>(0.5 * (lo + hi));
+        q[static_cast<size_t>(k)] = static_cast<float>(0.5 * (lo + hi));
+      }
+      Segments t{};
+      for (size_t k = 0; k < kQuantiles; ++k) {
+        t[2 * k] = q[k];
+        t[2 * k + 1] = q[k + 1] - q[k];
       }
       return t;
     }();

@@ -76,32 +76,35 @@ class NearestLightField {
 
   /*! Per fine cell: the build it was resolved in, and the lights (indices into the lights) that
    *  can be nearest in it, other == light when one is; light is kNoLight when every point of
-   *  the cell is beyond the cap, kAmbiguous when more than two lights can be nearest. */
-  struct FineCell {
+   *  the cell is beyond the cap, kAmbiguous when more than two lights can be nearest. A cell
+   *  with lights also holds light's coordinates from singleLights(): the AVX2 particle kernel
+   *  takes everything the common case needs in one 16-byte load. */
+  struct alignas(16) FineCell {
+    float u, v;
     std::uint16_t epoch;
     std::int16_t light, other;
+    std::uint16_t unused;
   };
   static constexpr int kFinePerCell = 12;  // per coarse cell and axis: 1 px at the default cap
   static constexpr std::int16_t kNoLight = -1, kAmbiguous = -2;
 
   /*! The memo and the lights in plain form, for vectorised callers (particle_scoring.hpp):
    *  they answer the queries that a current fine cell with one or two lights, or none, settles
-   *  exactly as nearestSquared() does, and pass every other query to nearestSquared(). The
-   *  fine cells are followed by one more, so that an 8-byte read of the last one stays inside
-   *  the buffer. */
+   *  exactly as nearestSquared() does, and pass every other query to nearestSquared(). */
   struct MemoView {
     double u0, v0, inv_cell, cap_sq;
     int cols, rows, fine_cols;
     bool enabled;
     std::uint16_t epoch;
     const FineCell* fine;
-    const double* lights;  // u, v of each light
+    const float* lights;  // singleLights()
   };
   MemoView memoView() const {
-    return {u0_,     v0_,           inv_cell_,    cap_sq_,
-            cols_,   rows_,         fine_cols_,   memo_enabled_,
-            epoch_,  fine_.data(),  lights_.empty() ? nullptr : lights_.data()->data()};
+    return {u0_, v0_, inv_cell_, cap_sq_, cols_, rows_, fine_cols_, memo_enabled_, epoch_, fine_.data(), singleLights()};
   }
+  /*! The lights' coordinates in single precision, u and v of each in turn: the particle kernels
+   *  take their distances from these (particle_scoring.hpp). */
+  const float* singleLights() const { return single_lights_.data(); }
 
  private:
   /*! The exact query over a cell's lists. */
@@ -135,6 +138,7 @@ class NearestLightField {
   double u0_ = 0.0, v0_ = 0.0, inv_cell_ = 1.0, cell_ = 1.0, cap_ = 0.0, cap_sq_ = 0.0;
   int cols_ = 0, rows_ = 0;
   std::vector<Eigen::Vector2d> lights_;
+  std::vector<float> single_lights_;  // singleLights()
   std::vector<double> bound_sq_;   // per cell: squared upper bound of the nearest distance
   /*! A light within the cap of a cell, found by the build's one geometric pass; near_sq is its
    *  squared distance to the cell's rectangle. */
@@ -161,7 +165,7 @@ class NearestLightField {
   double fine_cell_ = 1.0;
   std::uint16_t epoch_ = 0;
   bool memo_enabled_ = false;  // light indices must fit a FineCell
-  mutable std::vector<FineCell> fine_;  // row-major, then one cell of padding (MemoView)
+  mutable std::vector<FineCell> fine_;  // row-major
 
   /*! Works out a fine cell's lights from its coarse cell's list (see the file comment). */
   void resolveFineCell(int fine, FineCell* f) const;

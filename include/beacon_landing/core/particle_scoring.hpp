@@ -2,9 +2,17 @@
 /*! \file particle_scoring.hpp
  *  Inside the core: the per-particle loop of BeaconLikelihood::accumulate, shared by its two
  *  kernels, the portable one (beacon_likelihood.cpp) and the AVX2 one
- *  (particle_scoring_avx2.cpp, four particles across the lanes). Both take every particle
+ *  (particle_scoring_avx2.cpp, eight particles across the lanes). Both take every particle
  *  through the same operations in the same order, without contracted multiply-adds, and so
  *  give the same bits.
+ *
+ *  Each particle's homography is built in double precision, moved to the beacons' centre and
+ *  then rounded to single precision, in which the projections, the distances and the costs
+ *  are taken: eight lanes instead of four, and the error stays below 1e-3 px (the robust cost's
+ *  scale is 1 px; ParticleScoring.SinglePrecisionCostsMatchDoublePrecision). The nearest light
+ *  is found exactly either way, and its distance is always taken from the field's single-
+ *  precision coordinates, so whichever path found it (the memo, the coarse lists) gives the
+ *  same bits.
  */
 
 #include <cmath>
@@ -27,9 +35,7 @@ namespace scoring {
 // point at the camera's own depth is numerically meaningless.
 constexpr double kMinDepthM = 0.2;
 
-inline double robustCost(double d, double p, double q) {
-  return q == 1.0 ? d / (d + p) : d / std::pow(d + p, q);
-}
+inline float robustCost(float d, float p, float q) { return q == 1.0f ? d / (d + p) : d / std::pow(d + p, q); }
 
 // sin and cos by their series: the offsets stay within kMaxAttitudeOffsetRad, where the error is
 // below 1e-7, and a particle then needs no trigonometric call for its attitude.
@@ -79,13 +85,56 @@ inline void particleHomography(const BeaconLikelihood::ProjectionBasis& basis, d
   }
 }
 
+/*! particleHomography()'s \p h for beacons given less the centre (\p centre_x, \p centre_y):
+ *  h * (b - c, 1) = h * (b, 1). Shifted in double, the matrix then keeps no large offset that
+ *  single precision would round (a runway frame may sit far from the beacons). */
+inline void centreHomography(double centre_x, double centre_y, double* h, int stride = 1) {
+  for (int r = 0; r < 3; ++r)
+    h[stride * (3 * r + 2)] = h[stride * (3 * r)] * centre_x + h[stride * (3 * r + 1)] * centre_y + h[stride * (3 * r + 2)];
+}
+
+/*! The per-frame constants of the loop, in single precision, as both kernels round them. */
+struct SingleConstants {
+  float cap_sq;     // an unseen beacon's squared distance: sqrt(cap * cap) == cap, its cost the cap's
+  float radius_sq;  // a beacon this close to its light claims it
+  float p, q;       // the robust cost's shape
+  float min_depth;  // kMinDepthM
+};
+inline SingleConstants singleConstants(const NearestLightField& field, const LikelihoodParameters& lp) {
+  const float cap = static_cast<float>(field.cap());
+  return {cap * cap, static_cast<float>(lp.match_radius_px * lp.match_radius_px), static_cast<float>(lp.p_px),
+          static_cast<float>(lp.q), static_cast<float>(kMinDepthM)};
+}
+
+/*! CameraModel::idealIsInImage() in single precision (as the AVX2 kernel's lanes take it). */
+inline bool idealIsInImage(const CameraModel::VisibilityGrid& grid, float u, float v) {
+  const float gx = (u - static_cast<float>(grid.origin_u)) * static_cast<float>(grid.inv_cell);
+  const float gy = (v - static_cast<float>(grid.origin_v)) * static_cast<float>(grid.inv_cell);
+  // Compared before the cast, which is undefined beyond int's range; NaN fails every comparison.
+  if (!(gx >= 0.0f && gy >= 0.0f && gx < static_cast<float>(grid.cols) && gy < static_cast<float>(grid.rows)))
+    return false;
+  return grid.cells[static_cast<int>(gy) * grid.cols + static_cast<int>(gx)] != 0;
+}
+
+/*! The squared distance from (\p u, \p v) to light \p *light of \p lights (u, v pairs), or the
+ *  cap's square, with \p *light set to -1, when there is none or it lies beyond the cap. */
+inline float squaredDistanceToLight(const float* lights, float cap_sq, float u, float v, int* light) {
+  if (*light < 0) return cap_sq;
+  const float du = lights[2 * *light] - u, dv = lights[2 * *light + 1] - v;
+  const float d_sq = du * du + dv * dv;
+  if (d_sq < cap_sq) return d_sq;
+  *light = -1;
+  return cap_sq;
+}
+
 /*! Everything the per-particle loop reads besides the particles. */
 struct ScoringInputs {
   const BeaconLikelihood::ProjectionBasis* basis;
   const CameraModel* camera;
   const NearestLightField* field;
   const LikelihoodParameters* parameters;
-  const double *beacon_x, *beacon_y;
+  double centre_x, centre_y;         // the beacons' centre
+  const float *beacon_u, *beacon_v;  // the beacons less their centre
   int beacon_count;
 };
 

@@ -85,7 +85,8 @@ class ParticleSet {
   mutable std::vector<double> candidate_weight_;
   mutable std::vector<double> velocity_x_, velocity_y_, velocity_z_, yaw_sin_, yaw_cos_;  // scratch of moments()
   std::vector<double> scratch_[kStateFields];
-  std::vector<int> picks_;
+  std::vector<int> picks_;          // resampleSystematic(): the source of each particle
+  std::vector<int> covered_count_;  // resampleSystematic(): sources by the targets they cover
 };
 
 }  // namespace beacon_landing
