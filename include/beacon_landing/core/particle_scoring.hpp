@@ -8,11 +8,11 @@
  *
  *  Each particle's homography is built in double precision, moved to the beacons' centre and
  *  then rounded to single precision, in which the projections, the distances and the costs
- *  are taken: eight lanes instead of four, and the error stays below 1e-3 px (the robust cost's
- *  scale is 1 px; ParticleScoring.SinglePrecisionCostsMatchDoublePrecision). The nearest light
- *  is found exactly either way, and its distance is always taken from the field's single-
- *  precision coordinates, so whichever path found it (the memo, the coarse lists) gives the
- *  same bits.
+ *  are taken: eight lanes instead of four, and the error stays below 1e-3 px (the robust
+ *  cost's scale is 1 px; ParticleScoringPrecision.SinglePrecisionCostsMatchDoublePrecision).
+ *  The nearest light is found exactly either way, and its distance is always taken from the
+ *  field's single-precision coordinates, so whichever path found it (the memo, the coarse
+ *  lists) gives the same bits.
  */
 
 #include <cmath>
