@@ -71,7 +71,8 @@ filter:
                             # refined pose and its covariance (while it converges): far out the cloud
                             # can drift metres along a flat valley of the likelihood away from it.
   hypothesis_ratio: 0.2     # default 0.2. While acquiring, share of particles placed on pose
-                            # hypotheses computed from pairs of lights.
+                            # hypotheses computed from pairs of lights, cast at the cloud's pitch
+                            # and 1 and 2 attitude_sigma_deg either side.
   roughening: 0.5           # default 0.5. Jitter after resampling, fraction of spread * N^(-1/9).
   # Motion model.
   yaw_noise_deg: 0.2        # default 0.2 deg per sqrt(s), added to the IMU's yaw change.

@@ -52,6 +52,9 @@ constexpr double kHypothesisSigmaXyM = 1.0;
 // Strongest lights paired for hypotheses, and hypotheses kept: 12 lights give 66 pairs.
 constexpr int kHypothesisLights = 12;
 constexpr int kHypothesisCount = 24;
+// Hypotheses are cast at the cloud's pitch and this many filter/attitude_sigma_deg either side
+// (proposeFromLights()).
+constexpr int kHypothesisPitchSigmas = 2;
 constexpr double kHypothesisSigmaZM = 0.3;
 constexpr double kHypothesisSigmaYawRad = degToRad(0.2);
 }  // namespace
@@ -70,6 +73,8 @@ class LandingEstimator::Impl {
     alias_monitor_.configure(config.alias, config.runway.beacons);
     particles_.resize(config.filter.particle_count);
     reserveForLights();
+    pitch_hypotheses_.reserve(kHypothesisCount);
+    hypothesis_list_.reserve((2 * kHypothesisPitchSigmas + 1) * kHypothesisCount);
     reset();
   }
 
@@ -313,9 +318,20 @@ class LandingEstimator::Impl {
     gate.radius_xy_m = 3.0 * std::sqrt(c(0, 0) + c(1, 1)) + 20.0;
     gate.radius_z_m = 3.0 * std::sqrt(c(2, 2)) + 5.0;
     gate.radius_yaw_rad = 3.0 * std::sqrt(c(3, 3)) + degToRad(2.0);
-    hypotheses_.generate(lights_.ideal, attitude.roll + cloud.attitude_offset.x(),
-                         attitude.pitch + cloud.attitude_offset.y(), gate, beacons_, light_field_, lp,
-                         &hypothesis_list_);
+    // Far out, a fraction of a degree of pitch moves a two-light pose tens of metres along the
+    // line of sight, and the cloud's pitch offset is known to filter/attitude_sigma_deg only: the
+    // hypotheses are cast at it and at one and two sigmas either side (distorted seed 2
+    // converged 7.5 s after the lights became detectable with one pitch, 2.6 s with five).
+    hypothesis_list_.clear();
+    const double pitch_sigma = degToRad(f.attitude_sigma_deg);
+    for (int k = -kHypothesisPitchSigmas; k <= kHypothesisPitchSigmas; ++k) {
+      hypotheses_.generate(lights_.ideal, attitude.roll + cloud.attitude_offset.x(),
+                           attitude.pitch + cloud.attitude_offset.y() + k * pitch_sigma, gate, beacons_,
+                           light_field_, lp, &pitch_hypotheses_);
+      hypothesis_list_.insert(hypothesis_list_.end(), pitch_hypotheses_.begin(), pitch_hypotheses_.end());
+    }
+    std::sort(hypothesis_list_.begin(), hypothesis_list_.end(),
+              [](const PoseHypothesis& a, const PoseHypothesis& b) { return a.log_likelihood > b.log_likelihood; });
     // Only hypotheses that explain the frame as well as a usable estimate would, where the prior
     // allows it, may seed particles: two stray lights (a glint, the sun) imply a pose too. The
     // prior is asked first: it costs no projection of the beacons.
@@ -323,9 +339,10 @@ class LandingEstimator::Impl {
     hypothesis_list_.erase(std::remove_if(hypothesis_list_.begin(), hypothesis_list_.end(),
                                           [&](const PoseHypothesis& h) {
                                             if (!prior_gate.admits(h.position)) return true;
-                                            const BeaconMatch m = beacons_.match(
-                                                light_field_, h.position, h.yaw, cloud.attitude_offset,
-                                                f.match_radius_px);
+                                            const Eigen::Vector2d offset(cloud.attitude_offset.x(),
+                                                                         h.pitch - attitude.pitch);
+                                            const BeaconMatch m = beacons_.match(light_field_, h.position, h.yaw,
+                                                                                 offset, f.match_radius_px);
                                             return !isUsable(m);
                                           }),
                            hypothesis_list_.end());
@@ -340,6 +357,9 @@ class LandingEstimator::Impl {
       particles_.z[i] = h.position.z() + kHypothesisSigmaZM * rng_.gaussian();
       particles_.yaw[i] = wrapAngle(h.yaw + kHypothesisSigmaYawRad * rng_.gaussian());
       particles_.track[i] = drawInitialTrack();
+      // The particle keeps its own attitude offsets: their spread explores the pitch between
+      // the hypotheses' steps (giving it the hypothesis' pitch was tried: distorted seed 2 then
+      // took 7.7 s).
     }
   }
 
@@ -657,7 +677,8 @@ class LandingEstimator::Impl {
   std::vector<Detection> detections_;
   FrameLights lights_;  // the detections in ideal pixels, with their blobs' sizes and amplitudes
   PoseHypothesisGenerator hypotheses_{kHypothesisLights, kHypothesisCount};
-  std::vector<PoseHypothesis> hypothesis_list_;
+  std::vector<PoseHypothesis> hypothesis_list_;   // this frame's, over every pitch, best first
+  std::vector<PoseHypothesis> pitch_hypotheses_;  // one pitch's
   PoseRefiner refiner_;
   RefinementResult refinement_;
   AliasMonitor alias_monitor_;

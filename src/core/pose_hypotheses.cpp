@@ -63,6 +63,7 @@ void PoseHypothesisGenerator::generate(const std::vector<Eigen::Vector2d>& light
           const Eigen::Vector2d camera_xy = beacons_[a] - rz * (height * ground_slopes_[i]);
           PoseHypothesis h;
           h.yaw = wrapAngle(yaw);
+          h.pitch = pitch;
           h.position.head<2>() = camera_xy - rz * camera_offset_level.head<2>();
           h.position.z() = height - camera_offset_level.z();
           if ((h.position.head<2>() - gate.center.head<2>()).norm() > gate.radius_xy_m ||

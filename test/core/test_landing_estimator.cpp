@@ -170,6 +170,33 @@ TEST(LandingEstimator, TheLightsCorrectTheImusPitchError) {
 // An INS prior that claims 5 m while it is 50 m off to the side: with the gate open the lights
 // are found and tracked at once; with it, a pose ten sigmas from the prior is not (nor the
 // lateral alias that puts one row of beacons onto the other, 24 m from the truth).
+TEST(LandingEstimator, AcquiresFarOutWithTheImusPitchTwoSigmasOff) {
+  // 600 m out a 1 deg pitch error (twice filter/attitude_sigma_deg) moves a pose cast from two
+  // lights tens of metres along the line of sight. Eight of the sixteen beacons lit, as far out
+  // where the detector finds some of them: the hypotheses cast at several pitches put the
+  // cloud within 5 m from the first frames on (cast at the cloud's pitch alone: 1.2 s and
+  // 1.4 s).
+  const test::TruthPose start = test::approachPose(0.0, kStartDistance);
+  for (double pitch_bias_deg : {1.0, -1.0}) {
+    LandingEstimator estimator(makeConfig(start, Eigen::Vector4d(60.0, 80.0, 5.0, degToRad(2.0))));
+    RunwayModel lit = estimator.config().runway;
+    lit.beacons = {lit.beacons[0], lit.beacons[3],  lit.beacons[4],  lit.beacons[7],
+                   lit.beacons[8], lit.beacons[11], lit.beacons[12], lit.beacons[15]};
+    const ApproachRun run = flyApproach(&estimator, test::makeCamera(false), 4.0, degToRad(2.0), -1.0, -1.0,
+                                        degToRad(pitch_bias_deg), &lit);
+    double converged_at = -1.0;  // error below 5 m from here to the end
+    for (size_t i = 0; i < run.stamps.size(); ++i) {
+      if (run.position_errors[i] >= 5.0)
+        converged_at = -1.0;
+      else if (converged_at < 0.0)
+        converged_at = run.stamps[i];
+    }
+    EXPECT_GE(converged_at, 0.0) << "pitch error " << pitch_bias_deg << " deg: not within 5 m at the end";
+    EXPECT_LT(converged_at, 0.6) << "pitch error " << pitch_bias_deg << " deg";
+    EXPECT_EQ(run.states.back(), EstimatorState::kTracking) << "pitch error " << pitch_bias_deg << " deg";
+  }
+}
+
 TEST(LandingEstimator, DoesNotTrackAPoseThePriorRulesOut) {
   const test::TruthPose start = test::approachPose(0.0, kStartDistance);
   auto firstTracking = [&](double gate_sigmas) {

@@ -20,6 +20,7 @@ namespace beacon_landing {
 struct PoseHypothesis {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // base frame in the runway frame
   double yaw = 0.0;
+  double pitch = 0.0;  // the base frame's pitch the lights' rays were cast with
   double log_likelihood = 0.0;
 };
 
