@@ -70,6 +70,8 @@ class LandingEstimator::Impl {
         integrity_(config.integrity),
         smoother_(smootherOptions(config.filter)) {
     beacons_.setBeacons(config.runway.beacons);
+    const double beacon_count = static_cast<double>(config.runway.beacons.size());
+    for (const Eigen::Vector2d& b : config.runway.beacons) beacon_centre_ += b / beacon_count;
     alias_monitor_.configure(config.alias, config.runway.beacons);
     particles_.resize(config.filter.particle_count);
     reserveForLights();
@@ -610,8 +612,19 @@ class LandingEstimator::Impl {
         cov.topLeftCorner<3, 3>() += disagreement * disagreement.transpose();
       }
     }
-    // An alias not ruled out at the integrity risk is part of the uncertainty.
+    // An alias not ruled out at the integrity risk is part of the uncertainty. Without a fresh
+    // altimeter reading its height is too: far out, a pose shifted along the line of sight sees
+    // the beacons at nearly the same angles from a height scaled with its range, and dead_beacons
+    // seed 8 tracked one 120-200 m behind and 10-16 m low with a height sigma of 1.5 m.
     cov.topLeftCorner<2, 2>() += alias_.spread;
+    const bool fresh_range = has_range_ && std::abs(stamp - range_.stamp) <= config_.filter.altimeter_max_age_s;
+    const Eigen::Vector2d from_beacons = r->pose.position.head<2>() - beacon_centre_;
+    const double beacon_range = from_beacons.norm();
+    if (!fresh_range && beacon_range > 0.0) {
+      const Eigen::Vector2d away = from_beacons / beacon_range;
+      const double depression = std::max(0.0, r->pose.position.z()) / beacon_range;
+      cov(2, 2) += depression * depression * away.dot(alias_.spread * away);
+    }
     r->alias_probability = alias_.probability;
     r->velocity_runway = moments_.velocity;
     r->velocity_covariance = moments_.velocity_covariance;
@@ -683,6 +696,7 @@ class LandingEstimator::Impl {
   RefinementResult refinement_;
   AliasMonitor alias_monitor_;
   AliasAssessment alias_;
+  Eigen::Vector2d beacon_centre_ = Eigen::Vector2d::Zero();  // of the layout, runway x-y
   PositionSmoother smoother_;
   PriorTrack prior_track_;
   RangeSample range_;

@@ -85,8 +85,10 @@ BEACON_LANDING_AVX2 inline __m128 lightPairs(const float* lights, int a, int b) 
 BEACON_LANDING_AVX2 inline __m256 squaredDistances(const float* lights, __m256i index, __m256 lanes, __m256 u,
                                                    __m256 v) {
   const LaneIndices l = lanesOf(_mm256_and_si256(index, maskOf(lanes)));
-  const __m256 first = _mm256_set_m128(lightPairs(lights, l.lane[4], l.lane[5]), lightPairs(lights, l.lane[0], l.lane[1]));
-  const __m256 second = _mm256_set_m128(lightPairs(lights, l.lane[6], l.lane[7]), lightPairs(lights, l.lane[2], l.lane[3]));
+  const __m256 first =
+      _mm256_set_m128(lightPairs(lights, l.lane[4], l.lane[5]), lightPairs(lights, l.lane[0], l.lane[1]));
+  const __m256 second =
+      _mm256_set_m128(lightPairs(lights, l.lane[6], l.lane[7]), lightPairs(lights, l.lane[2], l.lane[3]));
   return squaredDistance(_mm256_shuffle_ps(first, second, _MM_SHUFFLE(2, 0, 2, 0)),
                          _mm256_shuffle_ps(first, second, _MM_SHUFFLE(3, 1, 3, 1)), u, v);
 }
@@ -134,7 +136,8 @@ BEACON_LANDING_AVX2 inline LaneCells loadFineCells(const NearestLightField::Fine
   // In each half: (u, v, tag, other) of lanes k and k + 1 interleaved, then lanes 0 to 3 (4 to 7) of each word.
   const __m256 uv01 = _mm256_unpacklo_ps(c04, c15), rest01 = _mm256_unpackhi_ps(c04, c15);
   const __m256 uv23 = _mm256_unpacklo_ps(c26, c37), rest23 = _mm256_unpackhi_ps(c26, c37);
-  return {_mm256_shuffle_ps(uv01, uv23, _MM_SHUFFLE(1, 0, 1, 0)), _mm256_shuffle_ps(uv01, uv23, _MM_SHUFFLE(3, 2, 3, 2)),
+  return {_mm256_shuffle_ps(uv01, uv23, _MM_SHUFFLE(1, 0, 1, 0)),
+          _mm256_shuffle_ps(uv01, uv23, _MM_SHUFFLE(3, 2, 3, 2)),
           _mm256_castps_si256(_mm256_shuffle_ps(rest01, rest23, _MM_SHUFFLE(1, 0, 1, 0))),
           _mm256_castps_si256(_mm256_shuffle_ps(rest01, rest23, _MM_SHUFFLE(3, 2, 3, 2)))};
 }
@@ -245,7 +248,8 @@ BEACON_LANDING_AVX2 inline void laneHomographies(const ScoringInputs& in, const 
     centreHomography(in.centre_x, in.centre_y, &h_double[0][k], kLanes);
   }
   for (int e = 0; e < 9; ++e)
-    h[e] = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_load_pd(h_double[e] + 4)), _mm256_cvtpd_ps(_mm256_load_pd(h_double[e])));
+    h[e] = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_load_pd(h_double[e] + 4)),
+                           _mm256_cvtpd_ps(_mm256_load_pd(h_double[e])));
 }
 
 }  // namespace
@@ -280,8 +284,10 @@ BEACON_LANDING_AVX2 void scoreParticlesAvx2(const ScoringInputs& in, ParticleSet
         const __m256 bu = _mm256_set1_ps(beacon_u[b]), bv = _mm256_set1_ps(beacon_v[b]);
         w[b] = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(h[6], bu), _mm256_mul_ps(h[7], bv)), h[8]);
         const __m256 inv_w = _mm256_div_ps(one, w[b]);
-        u[b] = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(h[0], bu), _mm256_mul_ps(h[1], bv)), h[2]), inv_w);
-        v[b] = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(h[3], bu), _mm256_mul_ps(h[4], bv)), h[5]), inv_w);
+        u[b] = _mm256_mul_ps(
+            _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(h[0], bu), _mm256_mul_ps(h[1], bv)), h[2]), inv_w);
+        v[b] = _mm256_mul_ps(
+            _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(h[3], bu), _mm256_mul_ps(h[4], bv)), h[5]), inv_w);
       }
       LaneQuery query[kChunk];
       for (int b = 0; b < count; ++b) {

@@ -29,14 +29,14 @@ EstimatorConfig makeConfig(const test::TruthPose& start, const Eigen::Vector4d& 
 /*! Feeds the estimator a synthetic approach and records the position error per frame. */
 struct ApproachRun {
   std::vector<double> stamps, position_errors, yaw_errors, sigmas, pitch_errors;
-  std::vector<double> along_errors, along_sigmas, alias_probabilities;
+  std::vector<double> along_errors, along_sigmas, alias_probabilities, height_sigmas;
   std::vector<EstimatorState> states;
   std::vector<IntegrityVerdict> integrity_verdicts;
 };
 
 ApproachRun flyApproach(LandingEstimator* estimator, const CameraModel& camera, double duration,
                         double yaw_bias = degToRad(4.0), double blackout_from = -1.0, double blackout_to = -1.0,
-                        double pitch_bias = 0.0, const RunwayModel* lit_beacons = nullptr) {
+                        double pitch_bias = 0.0, const RunwayModel* lit_beacons = nullptr, bool altimeter = true) {
   const Eigen::Isometry3d base_to_camera = test::makeBaseToCamera();
   std::string error;
   EXPECT_TRUE(estimator->setCamera(camera, base_to_camera, &error)) << error;
@@ -62,7 +62,7 @@ ApproachRun flyApproach(LandingEstimator* estimator, const CameraModel& camera, 
     range.base_to_sensor.linear() = Eigen::AngleAxisd(degToRad(90.0), Eigen::Vector3d::UnitY()).toRotationMatrix();
     const Eigen::Vector3d axis = truth.rotation() * range.base_to_sensor.linear() * Eigen::Vector3d::UnitX();
     range.range = truth.position.z() / -axis.z();
-    estimator->addRange(range);
+    if (altimeter) estimator->addRange(range);
 
     const bool dark = t >= blackout_from && t < blackout_to;
     cv::Mat image = dark ? cv::Mat(camera.height(), camera.width(), CV_8UC1, cv::Scalar(20))
@@ -78,6 +78,7 @@ ApproachRun flyApproach(LandingEstimator* estimator, const CameraModel& camera, 
     run.states.push_back(result.state);
     run.along_errors.push_back(result.pose.position.x() - truth.position.x());
     run.along_sigmas.push_back(std::sqrt(result.pose.covariance(0, 0)));
+    run.height_sigmas.push_back(std::sqrt(result.pose.covariance(2, 2)));
     run.alias_probabilities.push_back(result.alias_probability);
     run.integrity_verdicts.push_back(result.integrity.verdict);
     run.pitch_errors.push_back(
@@ -149,6 +150,42 @@ TEST(LandingEstimator, ReportsTheOneSpacingAliasWhenTheNearestPairIsDead) {
     }
   }
   EXPECT_GT(tracked, 100);
+}
+
+TEST(LandingEstimator, WithoutTheAltimeterAnAliasWidensTheHeightToo) {
+  // The nearest pair dead, as above. Seen from one spacing further back at the same angles, the
+  // beacons stand as they would from a proportionally different height: with no altimeter to
+  // say which, the height sigma must cover the alias' shift times the depression angle.
+  const test::TruthPose start = test::approachPose(0.0, kStartDistance);
+  EstimatorConfig config = makeConfig(start, Eigen::Vector4d(20.0, 10.0, 2.0, degToRad(1.0)));
+  config.alias.dead_beacon_probability = 0.3;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  const double beacon_count = static_cast<double>(config.runway.beacons.size());
+  for (const Eigen::Vector2d& b : config.runway.beacons) centre += b / beacon_count;
+  RunwayModel lit = config.runway;
+  lit.beacons.erase(std::remove_if(lit.beacons.begin(), lit.beacons.end(),
+                                   [](const Eigen::Vector2d& b) { return b.x() < -50.0; }),
+                    lit.beacons.end());
+  for (bool altimeter : {true, false}) {
+    LandingEstimator estimator(config);
+    const ApproachRun run =
+        flyApproach(&estimator, test::makeCamera(false), 6.0, degToRad(2.0), -1.0, -1.0, 0.0, &lit, altimeter);
+    int covered = 0;
+    for (size_t i = 0; i < run.stamps.size(); ++i) {
+      if (run.states[i] != EstimatorState::kTracking || run.stamps[i] < 4.0 || run.alias_probabilities[i] < 1e-3)
+        continue;
+      const test::TruthPose truth = test::approachPose(run.stamps[i], kStartDistance);
+      const double depression = truth.position.z() / (truth.position.head<2>() - centre).norm();
+      // The alias one spacing (100 m) on, whose share of the along-runway sigma is at least that.
+      const double alias_height = depression * 100.0;
+      if (altimeter)
+        EXPECT_LT(run.height_sigmas[i], 0.5 * alias_height) << "at t = " << run.stamps[i];
+      else
+        EXPECT_GE(run.height_sigmas[i], alias_height) << "at t = " << run.stamps[i];
+      ++covered;
+    }
+    EXPECT_GT(covered, 30) << (altimeter ? "with" : "without") << " the altimeter";
+  }
 }
 
 TEST(LandingEstimator, TheLightsCorrectTheImusPitchError) {

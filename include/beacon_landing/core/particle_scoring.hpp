@@ -89,8 +89,10 @@ inline void particleHomography(const BeaconLikelihood::ProjectionBasis& basis, d
  *  h * (b - c, 1) = h * (b, 1). Shifted in double, the matrix then keeps no large offset that
  *  single precision would round (a runway frame may sit far from the beacons). */
 inline void centreHomography(double centre_x, double centre_y, double* h, int stride = 1) {
-  for (int r = 0; r < 3; ++r)
-    h[stride * (3 * r + 2)] = h[stride * (3 * r)] * centre_x + h[stride * (3 * r + 1)] * centre_y + h[stride * (3 * r + 2)];
+  for (int r = 0; r < 3; ++r) {
+    double* row = h + stride * 3 * r;
+    row[2 * stride] = row[0] * centre_x + row[stride] * centre_y + row[2 * stride];
+  }
 }
 
 /*! The per-frame constants of the loop, in single precision, as both kernels round them. */
