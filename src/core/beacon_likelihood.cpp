@@ -31,13 +31,11 @@ void BeaconLikelihood::setBeacons(const std::vector<Eigen::Vector2d>& beacons) {
   const size_t n = beacons.size();
   for (auto* v : {&beacon_u_, &beacon_v_}) v->resize(n);
   match_lights_.reserve(n);
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-  for (const Eigen::Vector2d& b : beacons) centre += b / static_cast<double>(n);
-  centre_x_ = centre.x();
-  centre_y_ = centre.y();
+  centre_.setZero();
+  for (const Eigen::Vector2d& b : beacons) centre_ += b / static_cast<double>(n);
   for (size_t b = 0; b < n; ++b) {
-    beacon_u_[b] = static_cast<float>(beacons[b].x() - centre_x_);
-    beacon_v_[b] = static_cast<float>(beacons[b].y() - centre_y_);
+    beacon_u_[b] = static_cast<float>(beacons[b].x() - centre_.x());
+    beacon_v_[b] = static_cast<float>(beacons[b].y() - centre_.y());
   }
 }
 
@@ -120,7 +118,7 @@ bool BeaconLikelihood::kernelAvailable(Kernel kernel) {
 void BeaconLikelihood::accumulate(const NearestLightField& field, const LikelihoodParameters& lp,
                                   ParticleSet* particles, Kernel kernel) const {
   const scoring::ScoringInputs inputs{&basis_,          camera_,           &field,
-                                      &lp,              centre_x_,         centre_y_,
+                                      &lp,              centre_.x(),       centre_.y(),
                                       beacon_u_.data(), beacon_v_.data(), static_cast<int>(beacons_.size())};
 #if BEACON_LANDING_HAS_AVX2_KERNEL
   if (kernel != Kernel::kScalar && kernelAvailable(Kernel::kAvx2)) {

@@ -70,8 +70,6 @@ class LandingEstimator::Impl {
         integrity_(config.integrity),
         smoother_(smootherOptions(config.filter)) {
     beacons_.setBeacons(config.runway.beacons);
-    const double beacon_count = static_cast<double>(config.runway.beacons.size());
-    for (const Eigen::Vector2d& b : config.runway.beacons) beacon_centre_ += b / beacon_count;
     alias_monitor_.configure(config.alias, config.runway.beacons);
     particles_.resize(config.filter.particle_count);
     reserveForLights();
@@ -365,11 +363,21 @@ class LandingEstimator::Impl {
     }
   }
 
+  /*! Whether the altimeter's latest reading may serve the frame at \p stamp. */
+  bool rangeIsFresh(double stamp) const {
+    return has_range_ && std::abs(stamp - range_.stamp) <= config_.filter.altimeter_max_age_s;
+  }
+
+  /*! The cloud's attitude: its yaw, and the IMU's \p attitude plus its mean offsets. */
+  Eigen::Matrix3d cloudRotation(const YawPitchRoll& attitude) const {
+    const Eigen::Vector2d& offset = moments_.attitude_offset;
+    return rotationFromYawPitchRoll(moments_.yaw, attitude.pitch + offset.y(), attitude.roll + offset.x());
+  }
+
   void weighAuxiliarySensors(double stamp, const YawPitchRoll& attitude) {
     // Each reading is used once: reusing one reading on several frames would count it as
     // independent evidence again and again.
-    if (has_range_ && range_.stamp > last_range_stamp_ &&
-        std::abs(stamp - range_.stamp) <= config_.filter.altimeter_max_age_s) {
+    if (rangeIsFresh(stamp) && range_.stamp > last_range_stamp_) {
       altimeter_.accumulate(range_, attitude.roll, attitude.pitch, stamp - range_.stamp, &particles_);
       last_range_stamp_ = range_.stamp;
     }
@@ -395,7 +403,6 @@ class LandingEstimator::Impl {
     covariance(4, 4) = moments_.attitude_offset_covariance(1, 1) + roll_pitch_variance;
     covariance(5, 5) = moments_.attitude_offset_covariance(0, 0) + roll_pitch_variance;
     covariance.diagonal().array() += 1e-8;  // a collapsed cloud must not make the prior singular
-    const bool fresh_range = has_range_ && std::abs(stamp - range_.stamp) <= f.altimeter_max_age_s;
     PoseRefiner::Options options;
     options.association_radius_px = f.match_radius_px;
     options.centroid_sigma_px = f.centroid_sigma_px;
@@ -404,7 +411,7 @@ class LandingEstimator::Impl {
     options.outlier_probability = f.refine_outlier_probability;
     options.max_blob_growth = f.refine_max_blob_growth;
     refinement_ = refiner_.refine(prior, covariance, light_field_, lights_,
-                                  fresh_range ? &range_ : nullptr, f.altimeter_sigma_m, options);
+                                  rangeIsFresh(stamp) ? &range_ : nullptr, f.altimeter_sigma_m, options);
   }
 
   /*! The estimate against the layout's aliases, on tracked frames (alias_monitor.hpp). */
@@ -459,10 +466,7 @@ class LandingEstimator::Impl {
                           std::abs(specific_force_base.norm() / kStandardGravity - 1.0) < 0.5;
     if (measured) {
       const Eigen::Matrix3d runway_from_base =
-          refinement_.converged
-              ? rotationFromYawPitchRoll(p(3), p(4), p(5))
-              : rotationFromYawPitchRoll(moments_.yaw, attitude.pitch + moments_.attitude_offset.y(),
-                                         attitude.roll + moments_.attitude_offset.x());
+          refinement_.converged ? rotationFromYawPitchRoll(p(3), p(4), p(5)) : cloudRotation(attitude);
       acceleration = runway_from_base * specific_force_base - Eigen::Vector3d(0.0, 0.0, kStandardGravity);
     }
     if (!refinement_.converged) {
@@ -593,9 +597,7 @@ class LandingEstimator::Impl {
       }
     } else {
       r->pose.position = moments_.position;
-      const Eigen::Vector2d& offset = moments_.attitude_offset;
-      r->pose.orientation = Eigen::Quaterniond(
-          rotationFromYawPitchRoll(moments_.yaw, attitude.pitch + offset.y(), attitude.roll + offset.x()));
+      r->pose.orientation = Eigen::Quaterniond(cloudRotation(attitude));
       const Eigen::Matrix4d& c4 = moments_.pose_covariance;  // x y z yaw
       cov.topLeftCorner<3, 3>() = c4.topLeftCorner<3, 3>();
       cov.block<3, 1>(0, 5) = c4.block<3, 1>(0, 3);
@@ -617,10 +619,9 @@ class LandingEstimator::Impl {
     // the beacons at nearly the same angles from a height scaled with its range, and dead_beacons
     // seed 8 tracked one 120-200 m behind and 10-16 m low with a height sigma of 1.5 m.
     cov.topLeftCorner<2, 2>() += alias_.spread;
-    const bool fresh_range = has_range_ && std::abs(stamp - range_.stamp) <= config_.filter.altimeter_max_age_s;
-    const Eigen::Vector2d from_beacons = r->pose.position.head<2>() - beacon_centre_;
+    const Eigen::Vector2d from_beacons = r->pose.position.head<2>() - beacons_.centre();
     const double beacon_range = from_beacons.norm();
-    if (!fresh_range && beacon_range > 0.0) {
+    if (!rangeIsFresh(stamp) && beacon_range > 0.0) {
       const Eigen::Vector2d away = from_beacons / beacon_range;
       const double depression = std::max(0.0, r->pose.position.z()) / beacon_range;
       cov(2, 2) += depression * depression * away.dot(alias_.spread * away);
@@ -696,7 +697,6 @@ class LandingEstimator::Impl {
   RefinementResult refinement_;
   AliasMonitor alias_monitor_;
   AliasAssessment alias_;
-  Eigen::Vector2d beacon_centre_ = Eigen::Vector2d::Zero();  // of the layout, runway x-y
   PositionSmoother smoother_;
   PriorTrack prior_track_;
   RangeSample range_;

@@ -8,7 +8,7 @@
  *  ambiguous asks NearestLightField::nearestSquared() which light is nearest, which also brings
  *  the memo up to date.
  *  The table reads are scalar loads put into lanes, not AVX2 gathers: on the Zen 4 this was
- *  measured on, a gather of four doubles took 2.2 ns, four loads 0.85 ns.
+ *  measured on, a gather of four doubles took 2.2 ns, four loads 0.85 ns (avx2_pairs.hpp).
  */
 
 #include "beacon_landing/core/particle_scoring.hpp"
@@ -18,6 +18,8 @@
 #include <immintrin.h>
 
 #include <algorithm>
+
+#include "beacon_landing/core/avx2_pairs.hpp"
 #include <cstring>
 
 // Every function that touches a vector is compiled for AVX2; the rest of the library is not.
@@ -73,24 +75,14 @@ BEACON_LANDING_AVX2 inline __m256 squaredDistance(__m256 to_u, __m256 to_v, __m2
   return _mm256_add_ps(_mm256_mul_ps(du, du), _mm256_mul_ps(dv, dv));
 }
 
-/*! Lights \p a and \p b as (u_a, v_a, u_b, v_b). */
-BEACON_LANDING_AVX2 inline __m128 lightPairs(const float* lights, int a, int b) {
-  const __m128 low = _mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(lights + 2 * a));
-  return _mm_loadh_pi(low, reinterpret_cast<const __m64*>(lights + 2 * b));
-}
-
 /*! The squared distances from (\p u, \p v) to the lights \p index (lanes outside \p lanes read
- *  light 0): each light's (u, v) pair in one 8-byte load, lanes 0, 1, 4, 5 and 2, 3, 6, 7 in
- *  two vectors, whose even and odd elements are then the u and the v of lanes 0 to 7. */
+ *  light 0), each light's (u, v) pair in one 8-byte load (avx2_pairs.hpp). */
 BEACON_LANDING_AVX2 inline __m256 squaredDistances(const float* lights, __m256i index, __m256 lanes, __m256 u,
                                                    __m256 v) {
   const LaneIndices l = lanesOf(_mm256_and_si256(index, maskOf(lanes)));
-  const __m256 first =
-      _mm256_set_m128(lightPairs(lights, l.lane[4], l.lane[5]), lightPairs(lights, l.lane[0], l.lane[1]));
-  const __m256 second =
-      _mm256_set_m128(lightPairs(lights, l.lane[6], l.lane[7]), lightPairs(lights, l.lane[2], l.lane[3]));
-  return squaredDistance(_mm256_shuffle_ps(first, second, _MM_SHUFFLE(2, 0, 2, 0)),
-                         _mm256_shuffle_ps(first, second, _MM_SHUFFLE(3, 1, 3, 1)), u, v);
+  __m256 light_u, light_v;
+  avx2::loadPairs(lights, l.lane, &light_u, &light_v);
+  return squaredDistance(light_u, light_v, u, v);
 }
 
 BEACON_LANDING_AVX2 inline __m256 atLeast(__m256 a, int b) {

@@ -58,6 +58,8 @@ class BeaconLikelihood {
   void prepare(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera, double roll,
                double pitch);
   double roll() const { return roll_; }
+  /*! The mean of the beacons set, runway x-y. */
+  const Eigen::Vector2d& centre() const { return centre_; }
   double pitch() const { return pitch_; }
 
   /*! The implementations of accumulate(), which give the same bits: kAuto is the fastest the
@@ -97,7 +99,7 @@ class BeaconLikelihood {
   std::vector<Eigen::Vector2d> beacons_;
   // The beacons again for the kernels (particle_scoring.hpp): less their centre, one array per
   // coordinate, in single precision.
-  double centre_x_ = 0.0, centre_y_ = 0.0;
+  Eigen::Vector2d centre_ = Eigen::Vector2d::Zero();
   std::vector<float> beacon_u_, beacon_v_;
   const CameraModel* camera_ = nullptr;
   double roll_ = 0.0, pitch_ = 0.0;

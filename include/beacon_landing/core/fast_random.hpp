@@ -16,6 +16,8 @@
 #if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
 #define BEACON_LANDING_HAS_AVX2_DEVIATES 1
 #include <immintrin.h>
+
+#include "beacon_landing/core/avx2_pairs.hpp"
 #else
 #define BEACON_LANDING_HAS_AVX2_DEVIATES 0
 #endif
@@ -94,7 +96,7 @@ class FastRandom {
 #if BEACON_LANDING_HAS_AVX2_DEVIATES
   /*! deviate() of the sixteen-bit fields of 2 \p pairs draws, in order (the low field of a draw
    *  first, as x86 stores it), by the same operations in lanes: the same bits. A segment is one
-   *  8-byte load (a gather was slower). */
+   *  8-byte load (avx2_pairs.hpp). */
   __attribute__((target("avx2"))) static void deviatesAvx2(const Segments& segments, const std::uint64_t* draws,
                                                            int pairs, double* out) {
     const float* table = segments.data();
@@ -104,16 +106,8 @@ class FastRandom {
       const __m256i bits = _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(draws + 2 * p)));
       alignas(32) std::int32_t index[8];
       _mm256_store_si256(reinterpret_cast<__m256i*>(index), _mm256_srli_epi32(bits, 4));
-      // Lanes 0, 1, 4, 5 and 2, 3, 6, 7: the even elements are then the quantiles of lanes 0 to
-      // 7, the odd ones the steps.
-      auto two = [table](std::int32_t a, std::int32_t b) {
-        const __m128 low = _mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(table + 2 * a));
-        return _mm_loadh_pi(low, reinterpret_cast<const __m64*>(table + 2 * b));
-      };
-      const __m256 first = _mm256_set_m128(two(index[4], index[5]), two(index[0], index[1]));
-      const __m256 second = _mm256_set_m128(two(index[6], index[7]), two(index[2], index[3]));
-      const __m256 quantile = _mm256_shuffle_ps(first, second, _MM_SHUFFLE(2, 0, 2, 0));
-      const __m256 step = _mm256_shuffle_ps(first, second, _MM_SHUFFLE(3, 1, 3, 1));
+      __m256 quantile, step;
+      avx2::loadPairs(table, index, &quantile, &step);
       const __m256 fraction =
           _mm256_mul_ps(_mm256_add_ps(_mm256_cvtepi32_ps(_mm256_and_si256(bits, low_bits)), half), sixteenth);
       const __m256 d = _mm256_add_ps(quantile, _mm256_mul_ps(fraction, step));
