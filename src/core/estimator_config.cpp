@@ -116,6 +116,8 @@ bool EstimatorConfig::validate(std::string* error) const {
   c.inRange("filter/refine_outlier_probability", filter.refine_outlier_probability, 0.0, 0.5);
   if (filter.refine_max_blob_growth != 0.0)
     c.inRange("filter/refine_max_blob_growth", filter.refine_max_blob_growth, 1.05, 10.0);
+  if (filter.refine_max_peer_spread_excess != 0.0)
+    c.inRange("filter/refine_max_peer_spread_excess", filter.refine_max_peer_spread_excess, 0.05, 100.0);
   c.inRange("filter/imu_max_extrapolation_s", filter.imu_max_extrapolation_s, 0.0, 1.0);
 
   c.inRange("integrity/confidence", integrity.confidence, 0.5, 1.0 - 1e-9);

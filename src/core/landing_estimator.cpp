@@ -249,7 +249,8 @@ class LandingEstimator::Impl {
     detector_.detect(image, &detections_);
     lights_.clear();
     for (const Detection& d : detections_)  // blob radii in raw pixels: near enough
-      lights_.add(camera_.pixelToIdeal({d.u, d.v}), std::sqrt(d.area_px / kPi), d.amplitude);
+      lights_.add(camera_.pixelToIdeal({d.u, d.v}), std::sqrt(d.area_px / kPi), d.amplitude,
+                  (Eigen::Matrix2d() << d.spread_uu, d.spread_uv, d.spread_uv, d.spread_vv).finished());
     buildLightField(lights_.ideal);
 
     const bool coasting = state_ == EstimatorState::kLost || imu_timed_out;
@@ -410,6 +411,7 @@ class LandingEstimator::Impl {
     options.min_relative_amplitude = f.refine_min_relative_amplitude;
     options.outlier_probability = f.refine_outlier_probability;
     options.max_blob_growth = f.refine_max_blob_growth;
+    options.max_peer_spread_excess = f.refine_max_peer_spread_excess;
     refinement_ = refiner_.refine(prior, covariance, light_field_, lights_,
                                   rangeIsFresh(stamp) ? &range_ : nullptr, f.altimeter_sigma_m, options);
   }

@@ -31,6 +31,11 @@ constexpr double kMaxOutlierTestDepthRatio = 3.0;
 // beacons of a pair at the same range tell nothing of the slope.
 constexpr int kMinBlobTestLights = 6;
 constexpr double kMinBlobSlopeLogSpan = 0.05;
+// Two lights are peers (the same blob expected) within this difference of log range; the excess
+// of a blob's second moments over its peer's is judged above this floor: honest peers' moments
+// differ by a few hundredths of a px^2, a sub-pixel blob's by quantisation.
+constexpr double kMaxPeerLogDepthSpan = 0.05;
+constexpr double kPeerSpreadFloorPx2 = 0.1;
 constexpr double kSteps[6] = {kPositionStep, kPositionStep, kPositionStep, kAngleStep, kAngleStep, kAngleStep};
 
 Eigen::Isometry3d bodyPose(const PoseVector& p) {
@@ -56,6 +61,7 @@ void PoseRefiner::setGeometry(const CameraModel& camera, const Eigen::Isometry3d
   associated_amplitudes_.reserve(beacons.size());
   for (auto* v : {&blob_log_depth_, &blob_log_radius_}) v->reserve(beacons.size());
   blob_beacon_.reserve(beacons.size());
+  blob_spread_.reserve(beacons.size());
   blob_scratch_.reserve(beacons.size() * beacons.size() / 2 + beacons.size());
 }
 
@@ -114,6 +120,7 @@ int PoseRefiner::dropOversizedBlobs(const Eigen::Isometry3d& prior_view, const F
   blob_log_depth_.clear();
   blob_log_radius_.clear();
   blob_beacon_.clear();
+  blob_spread_.clear();
   double min_depth = std::numeric_limits<double>::infinity(), max_depth = 0.0;
   for (size_t b = 0; b < beacons_.size(); ++b) {
     if (association_[b] < 0) continue;
@@ -123,6 +130,7 @@ int PoseRefiner::dropOversizedBlobs(const Eigen::Isometry3d& prior_view, const F
     blob_log_depth_.push_back(std::log(depth));
     blob_log_radius_.push_back(std::log(radius));
     blob_beacon_.push_back(static_cast<int>(b));
+    blob_spread_.push_back(lights.spread[static_cast<size_t>(association_[b])]);
     min_depth = std::min(min_depth, depth);
     max_depth = std::max(max_depth, depth);
   }
@@ -141,16 +149,43 @@ int PoseRefiner::dropOversizedBlobs(const Eigen::Isometry3d& prior_view, const F
     }
   }
   if (blob_scratch_.empty()) return 0;
+  int dropped = dropMergedPeers(options);
   const double slope = median();
   blob_scratch_.clear();
   for (size_t i = 0; i < n; ++i) blob_scratch_.push_back(blob_log_radius_[i] - slope * blob_log_depth_[i]);
   const double offset = median();
   const double max_excess = std::log(options.max_blob_growth);
-  int dropped = 0;
   for (size_t i = 0; i < n; ++i) {
+    if (association_[static_cast<size_t>(blob_beacon_[i])] < 0) continue;  // dropped by its peer
     if (blob_log_radius_[i] - slope * blob_log_depth_[i] - offset <= max_excess) continue;
     association_[static_cast<size_t>(blob_beacon_[i])] = -1;
     ++dropped;
+  }
+  return dropped;
+}
+
+int PoseRefiner::dropMergedPeers(const Options& options) const {
+  // The size line above judges a blob against all ranges; a light at the same range as another
+  // judges it far more sharply. Merged lights draw the region out towards the intruder, so the
+  // excess is looked for along every direction (the largest eigenvalue of the moments'
+  // difference), not in the area: on clutter seed 4 a hot spot 1.5 px into the nearest beacon's
+  // blob left its radius 1.2 times its twin's (under the line's 1.25) but put 5.5 px^2 of
+  // spread on the diagonal, where the twin had 0.01. The pass reads every pair before it drops
+  // (a light with a merged peer is not itself suspect), and a pair merged alike keeps both.
+  if (!(options.max_peer_spread_excess > 0.0)) return 0;
+  const size_t n = blob_beacon_.size();
+  int dropped = 0;
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = 0; j < n; ++j) {
+      if (j == i || std::abs(blob_log_depth_[i] - blob_log_depth_[j]) >= kMaxPeerLogDepthSpan) continue;
+      const Eigen::Matrix2d excess = blob_spread_[i] - blob_spread_[j];
+      const double half_trace = 0.5 * excess.trace(), half_gap = 0.5 * (excess(0, 0) - excess(1, 1));
+      const double largest = half_trace + std::sqrt(half_gap * half_gap + excess(0, 1) * excess(0, 1));
+      if (largest <= options.max_peer_spread_excess * 0.5 * blob_spread_[j].trace() + kPeerSpreadFloorPx2) continue;
+      association_[static_cast<size_t>(blob_beacon_[i])] = -1;
+      ++dropped;
+      break;
+    }
   }
   return dropped;
 }

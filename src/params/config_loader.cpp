@@ -157,6 +157,7 @@ void loadFilter(KeyLoader& keys, FilterConfig* c) {
   keys.number("filter/refine_min_relative_amplitude", &c->refine_min_relative_amplitude);
   keys.number("filter/refine_outlier_probability", &c->refine_outlier_probability);
   keys.number("filter/refine_max_blob_growth", &c->refine_max_blob_growth);
+  keys.number("filter/refine_max_peer_spread_excess", &c->refine_max_peer_spread_excess);
   keys.flag("filter/smooth_position", &c->smooth_position);
   keys.number("filter/smoother_acceleration_noise_m2ps3", &c->smoother_acceleration_noise_m2ps3);
   keys.number("filter/smoother_diffusion_m2ps", &c->smoother_diffusion_m2ps);

@@ -106,6 +106,26 @@ TEST(BeaconDetector, SaturatedBlobIsOneDetectionAtItsCentre) {
   EXPECT_GT(detector.saturation().largest_saturated_blob_px, 400);
 }
 
+// The region's second moments: a saturated disc's are round (a uniform disc of radius r has
+// r^2/4 per axis); a second disc merged into it on the diagonal draws them out along it.
+TEST(BeaconDetector, BlobSpreadIsRoundForOneLightAndDrawnOutForTwoMerged) {
+  BeaconDetector detector{DetectorConfig()};
+  std::vector<Detection> found;
+  cv::Mat image(512, 640, CV_8U, cv::Scalar(30));
+  cv::circle(image, cv::Point(300, 200), 6, cv::Scalar(255), cv::FILLED);
+  detector.detect(view(image), &found);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_NEAR(found[0].spread_uu, 36.0 / 4.0, 1.5);
+  EXPECT_NEAR(found[0].spread_vv, found[0].spread_uu, 0.05);
+  EXPECT_NEAR(found[0].spread_uv, 0.0, 0.05);
+
+  cv::circle(image, cv::Point(306, 206), 4, cv::Scalar(255), cv::FILLED);
+  detector.detect(view(image), &found);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_GT(found[0].spread_uv, 3.0) << "the merged pair lies along the diagonal";
+  EXPECT_GT(found[0].spread_uu + found[0].spread_vv, 2.0 * 36.0 / 4.0 + 4.0);
+}
+
 TEST(BeaconDetector, CapKeepsTheStrongest) {
   std::mt19937 rng(4);
   std::uniform_int_distribution<int> x(5, 634), y(5, 506);

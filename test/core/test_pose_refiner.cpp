@@ -65,6 +65,12 @@ class PoseRefinerTest : public ::testing::Test {
     ASSERT_EQ(light, lights_.size());
   }
 
+  /*! Every blob round, a uniform disc of its radius (variance r^2/4 per axis). */
+  void roundBlobs() {
+    for (size_t l = 0; l < lights_.size(); ++l)
+      lights_.spread[l] = 0.25 * lights_.radius_px[l] * lights_.radius_px[l] * Eigen::Matrix2d::Identity();
+  }
+
   static PoseRefiner::Options withoutOutlierTest() {
     PoseRefiner::Options options;
     options.outlier_probability = 0.0;
@@ -117,6 +123,18 @@ class PoseRefinerTest : public ::testing::Test {
     ASSERT_TRUE(r.converged);
     EXPECT_LT((r.pose.head<3>() - truth_.head<3>()).norm(), 1e-3) << r.pose.transpose();
     EXPECT_LT((r.pose.tail<3>() - truth_.tail<3>()).cwiseAbs().maxCoeff(), 1e-6) << r.pose.transpose();
+  }
+
+  /*! One light merged with a hot spot: the refinement leaves it out and fits the truth, and
+   *  \p without_the_test (the test that caught it off) keeps it, which pulls the fit. */
+  void expectOneMergedLightLeftOut(const PoseRefiner::Options& without_the_test) {
+    const RefinementResult r = refine(perturbedPrior(), withoutOutlierTest());
+    EXPECT_EQ(r.associated, static_cast<int>(lights_.size()) - 1);
+    expectTruth(r);
+    const RefinementResult pulled = refine(perturbedPrior(), without_the_test);
+    ASSERT_TRUE(pulled.converged);
+    EXPECT_EQ(pulled.associated, static_cast<int>(lights_.size()));
+    EXPECT_GT((pulled.pose.head<3>() - truth_.head<3>()).norm(), 0.05) << "the merged light must pull the fit";
   }
 
   CameraModel camera_ = test::makeCamera(false);
@@ -237,20 +255,38 @@ TEST_F(PoseRefinerTest, LeavesOutABlobLargerThanItsRangeGivesCloseIn) {
   blobsShrinkingWithRange();
   lights_.radius_px[2] *= 1.5;
   lights_.ideal[2] += Eigen::Vector2d(0.8, -0.6);
-  const RefinementResult r = refine(perturbedPrior(), withoutOutlierTest());
-  EXPECT_EQ(r.associated, static_cast<int>(lights_.size()) - 1);
-  expectTruth(r);
-
   PoseRefiner::Options keep = withoutOutlierTest();
   keep.max_blob_growth = 0.0;
-  const RefinementResult pulled = refine(perturbedPrior(), keep);
-  ASSERT_TRUE(pulled.converged);
-  EXPECT_EQ(pulled.associated, static_cast<int>(lights_.size()));
-  EXPECT_GT((pulled.pose.head<3>() - truth_.head<3>()).norm(), 0.05) << "the merged light must pull the fit";
+  expectOneMergedLightLeftOut(keep);
 }
 
 TEST_F(PoseRefinerTest, KeepsBlobsAsLargeAsTheirRangeGives) {
   blobsShrinkingWithRange();
+  const RefinementResult r = refine(perturbedPrior(), withoutOutlierTest());
+  EXPECT_EQ(r.associated, static_cast<int>(lights_.size()));
+  expectTruth(r);
+}
+
+// A hot spot merged into one beacon's blob, its radius grown too little for the size line to
+// see (1.1 of what its range gives), but drawn out towards the hot spot: its twin on the other
+// row, at the same range, has a round blob, and the merged one is left out.
+TEST_F(PoseRefinerTest, LeavesOutABlobDrawnOutBeyondItsPeersAtTheSameRange) {
+  blobsShrinkingWithRange();
+  roundBlobs();
+  const Eigen::Vector2d towards_hot_spot(0.8, -0.6);
+  lights_.radius_px[2] *= 1.1;
+  lights_.spread[2] += 2.0 * towards_hot_spot * towards_hot_spot.transpose();
+  lights_.ideal[2] += towards_hot_spot;
+  PoseRefiner::Options keep = withoutOutlierTest();
+  keep.max_peer_spread_excess = 0.0;
+  expectOneMergedLightLeftOut(keep);
+}
+
+// Round blobs of the sizes their ranges give: twins differ only by their slightly different
+// ranges, and every light is kept.
+TEST_F(PoseRefinerTest, KeepsRoundBlobsOfPeersAtTheSameRange) {
+  blobsShrinkingWithRange();
+  roundBlobs();
   const RefinementResult r = refine(perturbedPrior(), withoutOutlierTest());
   EXPECT_EQ(r.associated, static_cast<int>(lights_.size()));
   expectTruth(r);

@@ -23,6 +23,9 @@ struct Detection {
   float contrast = 0.0f;     // (peak - local mean) / local std
   float amplitude = 0.0f;    // peak - local mean, fraction of full scale; the ranking key
   int area_px = 0;           // pixels in the centroid region
+  // Weighted second moments of the centroid region about the centroid, px^2: a point source's
+  // blob is round, two lights merged into one blob are drawn out along the line between them.
+  float spread_uu = 0.0f, spread_uv = 0.0f, spread_vv = 0.0f;
   bool saturated = false;    // the peak is at the encoding's maximum
 };
 

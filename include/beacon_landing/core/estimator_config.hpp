@@ -73,6 +73,7 @@ struct FilterConfig {
   double smoother_acceleration_noise_m2ps3 = 3.0;  // filter/smoother_acceleration_noise_m2ps3: white acceleration of its velocity
   double smoother_measured_acceleration_noise_m2ps3 = 0.1;  // filter/smoother_measured_acceleration_noise_m2ps3: the same, IMU-aided
   double smoother_diffusion_m2ps = 0.05;  // filter/smoother_diffusion_m2ps: its position random walk on top
+  double refine_max_peer_spread_excess = 0.5;  // filter/refine_max_peer_spread_excess: a blob drawn out beyond a peer's at the same range by this fraction of its variance is left out (0: never)
   double refine_max_blob_growth = 1.25;  // filter/refine_max_blob_growth: close in, a blob this much larger than its range gives is left out (0: never)
   double refine_outlier_probability = 0.2;  // filter/refine_outlier_probability: far out, a light standing out of the others with less is dropped (0: never)
   double refine_min_relative_amplitude = 0.2;  // filter/refine_min_relative_amplitude: of the associated lights' median amplitude

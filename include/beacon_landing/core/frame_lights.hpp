@@ -15,6 +15,7 @@ struct FrameLights {
   std::vector<Eigen::Vector2d> ideal;  // centroids, ideal pixels
   std::vector<double> radius_px;       // sqrt(area / pi) of the centroid region, raw pixels
   std::vector<double> amplitude;       // peak above the local mean, fraction of full scale
+  std::vector<Eigen::Matrix2d> spread;  // the blob's second moments about its centroid, raw px^2
 
   size_t size() const { return ideal.size(); }
 
@@ -22,18 +23,22 @@ struct FrameLights {
     ideal.clear();
     radius_px.clear();
     amplitude.clear();
+    spread.clear();
   }
 
   void reserve(size_t n) {
     ideal.reserve(n);
     radius_px.reserve(n);
     amplitude.reserve(n);
+    spread.reserve(n);
   }
 
-  void add(const Eigen::Vector2d& ideal_centroid, double blob_radius_px, double blob_amplitude) {
+  void add(const Eigen::Vector2d& ideal_centroid, double blob_radius_px, double blob_amplitude,
+           const Eigen::Matrix2d& blob_spread = Eigen::Matrix2d::Zero()) {
     ideal.push_back(ideal_centroid);
     radius_px.push_back(blob_radius_px);
     amplitude.push_back(blob_amplitude);
+    spread.push_back(blob_spread);
   }
 };
 
