@@ -104,7 +104,8 @@ int PoseRefiner::associate(const Eigen::Isometry3d& prior_view, const NearestLig
     if (a >= 0 && lights.amplitude[static_cast<size_t>(a)] < floor) a = -1;
     associated += a >= 0;
   }
-  if (options.max_blob_growth > 0.0) associated -= dropOversizedBlobs(prior_view, lights, options);
+  if (options.max_blob_growth > 0.0 || options.max_peer_spread_excess > 0.0)
+    associated -= dropOversizedBlobs(prior_view, lights, options);
   return associated;
 }
 
@@ -115,8 +116,9 @@ int PoseRefiner::dropOversizedBlobs(const Eigen::Isometry3d& prior_view, const F
   // clutter seed 4's short final by 0.5-2.8 px, with 1.7-3 times the area of the same beacon's
   // twin on the other row, while every honest light stood within 0.2 px. The line
   // log radius = a + b log range is fitted robustly (Theil-Sen: the median of the pairwise
-  // slopes, then the median offset). Far out the residual test judges the lights instead
-  // (worstOutlier), and there every blob is a few pixels.
+  // slopes, then the median offset). Far out the line is not fitted: the residual test judges
+  // the lights instead (worstOutlier), and there every blob is a few pixels. Peers at the same
+  // range are compared at every range (dropMergedPeers).
   blob_log_depth_.clear();
   blob_log_radius_.clear();
   blob_beacon_.clear();
@@ -134,8 +136,11 @@ int PoseRefiner::dropOversizedBlobs(const Eigen::Isometry3d& prior_view, const F
     min_depth = std::min(min_depth, depth);
     max_depth = std::max(max_depth, depth);
   }
+  int dropped = dropMergedPeers(options);
   const size_t n = blob_beacon_.size();
-  if (n < static_cast<size_t>(kMinBlobTestLights) || max_depth <= kMaxOutlierTestDepthRatio * min_depth) return 0;
+  if (!(options.max_blob_growth > 0.0) || n < static_cast<size_t>(kMinBlobTestLights) ||
+      max_depth <= kMaxOutlierTestDepthRatio * min_depth)
+    return dropped;
   auto median = [this]() {
     const auto middle = blob_scratch_.begin() + static_cast<std::ptrdiff_t>(blob_scratch_.size() / 2);
     std::nth_element(blob_scratch_.begin(), middle, blob_scratch_.end());
@@ -148,8 +153,7 @@ int PoseRefiner::dropOversizedBlobs(const Eigen::Isometry3d& prior_view, const F
       if (std::abs(span) > kMinBlobSlopeLogSpan) blob_scratch_.push_back((blob_log_radius_[j] - blob_log_radius_[i]) / span);
     }
   }
-  if (blob_scratch_.empty()) return 0;
-  int dropped = dropMergedPeers(options);
+  if (blob_scratch_.empty()) return dropped;
   const double slope = median();
   blob_scratch_.clear();
   for (size_t i = 0; i < n; ++i) blob_scratch_.push_back(blob_log_radius_[i] - slope * blob_log_depth_[i]);
@@ -165,13 +169,15 @@ int PoseRefiner::dropOversizedBlobs(const Eigen::Isometry3d& prior_view, const F
 }
 
 int PoseRefiner::dropMergedPeers(const Options& options) const {
-  // The size line above judges a blob against all ranges; a light at the same range as another
-  // judges it far more sharply. Merged lights draw the region out towards the intruder, so the
-  // excess is looked for along every direction (the largest eigenvalue of the moments'
-  // difference), not in the area: on clutter seed 4 a hot spot 1.5 px into the nearest beacon's
-  // blob left its radius 1.2 times its twin's (under the line's 1.25) but put 5.5 px^2 of
-  // spread on the diagonal, where the twin had 0.01. The pass reads every pair before it drops
-  // (a light with a merged peer is not itself suspect), and a pair merged alike keeps both.
+  // The size line judges a blob against all ranges, and only close in; a light at the same range
+  // as another judges it far more sharply, at any range. Merged lights draw the region out
+  // towards the intruder, so the excess is looked for along every direction (the largest
+  // eigenvalue of the moments' difference), not in the area: on clutter seed 4 a hot spot 1.5 px
+  // into the nearest beacon's blob left its radius 1.2 times its twin's (under the line's 1.25)
+  // but put 5.5 px^2 of spread on the diagonal, where the twin had 0.01. Far out, where every
+  // blob is a few pixels, hot spots merged into the far beacons' held clutter seed 8 7 m behind
+  // for 7 s. The pass reads every pair before it drops (a light with a merged peer is not itself
+  // suspect), and a pair merged alike keeps both.
   if (!(options.max_peer_spread_excess > 0.0)) return 0;
   const size_t n = blob_beacon_.size();
   int dropped = 0;

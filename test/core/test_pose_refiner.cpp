@@ -125,16 +125,19 @@ class PoseRefinerTest : public ::testing::Test {
     EXPECT_LT((r.pose.tail<3>() - truth_.tail<3>()).cwiseAbs().maxCoeff(), 1e-6) << r.pose.transpose();
   }
 
-  /*! One light merged with a hot spot: the refinement leaves it out and fits the truth, and
-   *  \p without_the_test (the test that caught it off) keeps it, which pulls the fit. */
-  void expectOneMergedLightLeftOut(const PoseRefiner::Options& without_the_test) {
+  /*! One light merged with a hot spot: the refinement leaves it out and fits the truth within
+   *  \p tolerance_m (and a thousandth of it in radians), and \p without_the_test (the test
+   *  that caught it off) keeps it, which pulls the fit by more than 50 times that. */
+  void expectOneMergedLightLeftOut(const PoseRefiner::Options& without_the_test, double tolerance_m = 1e-3) {
     const RefinementResult r = refine(perturbedPrior(), withoutOutlierTest());
+    ASSERT_TRUE(r.converged);
     EXPECT_EQ(r.associated, static_cast<int>(lights_.size()) - 1);
-    expectTruth(r);
+    EXPECT_LT((r.pose.head<3>() - truth_.head<3>()).norm(), tolerance_m) << r.pose.transpose();
+    EXPECT_LT((r.pose.tail<3>() - truth_.tail<3>()).cwiseAbs().maxCoeff(), 1e-3 * tolerance_m) << r.pose.transpose();
     const RefinementResult pulled = refine(perturbedPrior(), without_the_test);
     ASSERT_TRUE(pulled.converged);
     EXPECT_EQ(pulled.associated, static_cast<int>(lights_.size()));
-    EXPECT_GT((pulled.pose.head<3>() - truth_.head<3>()).norm(), 0.05) << "the merged light must pull the fit";
+    EXPECT_GT((pulled.pose.head<3>() - truth_.head<3>()).norm(), 50.0 * tolerance_m) << "the merged light must pull the fit";
   }
 
   CameraModel camera_ = test::makeCamera(false);
@@ -280,6 +283,18 @@ TEST_F(PoseRefinerTest, LeavesOutABlobDrawnOutBeyondItsPeersAtTheSameRange) {
   PoseRefiner::Options keep = withoutOutlierTest();
   keep.max_peer_spread_excess = 0.0;
   expectOneMergedLightLeftOut(keep);
+}
+
+// Far out, where the size line is not fitted, the peers at the same range still tell.
+TEST_F(PoseRefinerTest, LeavesOutABlobDrawnOutBeyondItsPeersFarOutToo) {
+  lookFromFarOut();
+  roundBlobs();
+  const Eigen::Vector2d towards_hot_spot(0.6, 0.4);
+  lights_.spread[5] += 1.5 * towards_hot_spot * towards_hot_spot.transpose();
+  lights_.ideal[5] += towards_hot_spot;
+  PoseRefiner::Options keep = withoutOutlierTest();
+  keep.max_peer_spread_excess = 0.0;
+  expectOneMergedLightLeftOut(keep, 0.01);  // far out five iterations end within millimetres
 }
 
 // Round blobs of the sizes their ranges give: twins differ only by their slightly different
