@@ -13,6 +13,7 @@ add_library(beacon_landing_core
   src/core/pose_hypotheses.cpp
   src/core/prior_track.cpp
   src/core/position_smoother.cpp
+  src/core/altimeter_watch.cpp
   src/core/imu_buffer.cpp
   src/core/saturation_analyzer.cpp
   src/core/exposure_controller.cpp

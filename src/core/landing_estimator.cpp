@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "beacon_landing/core/alias_monitor.hpp"
+#include "beacon_landing/core/altimeter_watch.hpp"
 #include "beacon_landing/core/beacon_likelihood.hpp"
 #include "beacon_landing/core/geometry.hpp"
 #include "beacon_landing/core/imu_buffer.hpp"
@@ -93,6 +94,8 @@ class LandingEstimator::Impl {
     smoother_.reset();
     alias_monitor_.reset();
     alias_ = AliasAssessment();
+    altimeter_watch_.reset();
+    last_watched_range_stamp_ = -1.0;
     const PriorConfig& p = config_.prior;
     startFromPrior(Eigen::Vector3d(p.x, p.y, p.z), p.yaw_rad,
                    Eigen::Vector4d(p.sigma_xy, p.sigma_xy, p.sigma_z, p.sigma_yaw_rad));
@@ -285,6 +288,7 @@ class LandingEstimator::Impl {
     refine(image.stamp, imu_ypr, attitude.roll_pitch_variance, match);
     assessAliases(imu_ypr);
     smooth(image.stamp, imu_ypr);
+    watchAltimeter(image.stamp, imu_ypr);
 
     if (ess < config_.filter.resample_ess_ratio * particles_.size()) {
       particles_.resampleSystematic(&rng_);
@@ -414,6 +418,28 @@ class LandingEstimator::Impl {
     options.max_peer_spread_excess = f.refine_max_peer_spread_excess;
     refinement_ = refiner_.refine(prior, covariance, light_field_, lights_,
                                   rangeIsFresh(stamp) ? &range_ : nullptr, f.altimeter_sigma_m, options);
+  }
+
+  /*! The altimeter against the estimate, on tracked frames, each reading once
+   *  (altimeter_watch.hpp). */
+  void watchAltimeter(double stamp, const YawPitchRoll& attitude) {
+    if (state_ != EstimatorState::kTracking) {
+      altimeter_watch_.reset();
+      return;
+    }
+    if (!rangeIsFresh(stamp) || !(range_.stamp > last_watched_range_stamp_)) return;
+    last_watched_range_stamp_ = range_.stamp;
+    Eigen::Isometry3d runway_from_base = Eigen::Isometry3d::Identity();
+    if (refinement_.converged) {
+      const PoseVector& p = refinement_.pose;  // x y z yaw pitch roll
+      runway_from_base.linear() = rotationFromYawPitchRoll(p(3), p(4), p(5));
+      runway_from_base.translation() = p.head<3>();
+    } else {
+      runway_from_base.linear() = cloudRotation(attitude);
+      runway_from_base.translation() = moments_.position;
+    }
+    altimeter_watch_.add(range_.range - predictedPlaneRange(runway_from_base, range_),
+                         config_.filter.altimeter_sigma_m);
   }
 
   /*! The estimate against the layout's aliases, on tracked frames (alias_monitor.hpp). */
@@ -628,6 +654,12 @@ class LandingEstimator::Impl {
       const double depression = std::max(0.0, r->pose.position.z()) / beacon_range;
       cov(2, 2) += depression * depression * away.dot(alias_.spread * away);
     }
+    // An altimeter that keeps disagreeing leaves the height as unsure as the disagreement
+    // (altimeter_watch.hpp): the estimate or the sensor is wrong, and nothing here says which.
+    if (rangeIsFresh(stamp)) {
+      const double disagreement = altimeter_watch_.persistentDisagreement();
+      cov(2, 2) += disagreement * disagreement;
+    }
     r->alias_probability = alias_.probability;
     r->velocity_runway = moments_.velocity;
     r->velocity_covariance = moments_.velocity_covariance;
@@ -699,6 +731,8 @@ class LandingEstimator::Impl {
   RefinementResult refinement_;
   AliasMonitor alias_monitor_;
   AliasAssessment alias_;
+  AltimeterWatch altimeter_watch_;
+  double last_watched_range_stamp_ = -1.0;
   PositionSmoother smoother_;
   PriorTrack prior_track_;
   RangeSample range_;

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "beacon_landing/core/geometry.hpp"
+#include "beacon_landing/core/sensor_likelihoods.hpp"
 
 namespace beacon_landing {
 
@@ -209,9 +210,7 @@ bool PoseRefiner::project(const Eigen::Isometry3d& runway_to_camera, const Eigen
 }
 
 double PoseRefiner::predictedRange(const PoseVector& pose, const RangeSample& range) const {
-  const Eigen::Isometry3d sensor = bodyPose(pose) * range.base_to_sensor;
-  const Eigen::Vector3d axis = sensor.linear() * Eigen::Vector3d::UnitX();
-  return axis.z() < -1e-3 ? sensor.translation().z() / -axis.z() : 1e9;
+  return predictedPlaneRange(bodyPose(pose), range);
 }
 
 PoseRefiner::Views PoseRefiner::views(const PoseVector& pose) const {

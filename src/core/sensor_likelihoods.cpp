@@ -37,6 +37,12 @@ void addAltimeterLogLikelihood(const AltimeterStep& step, int n, const double* _
 }
 }  // namespace
 
+double predictedPlaneRange(const Eigen::Isometry3d& runway_from_base, const RangeSample& range) {
+  const Eigen::Isometry3d sensor = runway_from_base * range.base_to_sensor;
+  const Eigen::Vector3d axis = sensor.linear() * Eigen::Vector3d::UnitX();
+  return axis.z() < -1e-3 ? sensor.translation().z() / -axis.z() : 1e9;
+}
+
 bool AltimeterLikelihood::accumulate(const RangeSample& range, double roll, double pitch,
                                      double dt_to_frame, ParticleSet* p) const {
   const Eigen::Matrix3d r_pr = rotationFromYawPitchRoll(0.0, pitch, roll);

@@ -36,7 +36,8 @@ struct ApproachRun {
 
 ApproachRun flyApproach(LandingEstimator* estimator, const CameraModel& camera, double duration,
                         double yaw_bias = degToRad(4.0), double blackout_from = -1.0, double blackout_to = -1.0,
-                        double pitch_bias = 0.0, const RunwayModel* lit_beacons = nullptr, bool altimeter = true) {
+                        double pitch_bias = 0.0, const RunwayModel* lit_beacons = nullptr, bool altimeter = true,
+                        double altimeter_offset_m = 0.0, double altimeter_offset_from_s = 0.0) {
   const Eigen::Isometry3d base_to_camera = test::makeBaseToCamera();
   std::string error;
   EXPECT_TRUE(estimator->setCamera(camera, base_to_camera, &error)) << error;
@@ -61,7 +62,7 @@ ApproachRun flyApproach(LandingEstimator* estimator, const CameraModel& camera, 
     range.stamp = t0 + t;
     range.base_to_sensor.linear() = Eigen::AngleAxisd(degToRad(90.0), Eigen::Vector3d::UnitY()).toRotationMatrix();
     const Eigen::Vector3d axis = truth.rotation() * range.base_to_sensor.linear() * Eigen::Vector3d::UnitX();
-    range.range = truth.position.z() / -axis.z();
+    range.range = truth.position.z() / -axis.z() + (t >= altimeter_offset_from_s ? altimeter_offset_m : 0.0);
     if (altimeter) estimator->addRange(range);
 
     const bool dark = t >= blackout_from && t < blackout_to;
@@ -185,6 +186,30 @@ TEST(LandingEstimator, WithoutTheAltimeterAnAliasWidensTheHeightToo) {
       ++covered;
     }
     EXPECT_GT(covered, 30) << (altimeter ? "with" : "without") << " the altimeter";
+  }
+}
+
+TEST(LandingEstimator, AnAltimeterThatKeepsDisagreeingWidensTheHeight) {
+  // Locked on the truth, the beacons hold the estimate there while from 2.5 s on every reading
+  // says 12 m more: each is an outlier to the filter and the fit, and either the sensor or the
+  // lock is wrong. A second of them must leave the height sigma at the disagreement; honest
+  // readings leave it small.
+  const test::TruthPose start = test::approachPose(0.0, kStartDistance);
+  for (double offset : {0.0, 12.0}) {
+    LandingEstimator estimator(makeConfig(start, Eigen::Vector4d(20.0, 10.0, 2.0, degToRad(1.0))));
+    const ApproachRun run = flyApproach(&estimator, test::makeCamera(false), 6.0, degToRad(2.0), -1.0, -1.0, 0.0,
+                                        nullptr, true, offset, 2.5);
+    int checked = 0;
+    for (size_t i = 0; i < run.stamps.size(); ++i) {
+      if (run.states[i] != EstimatorState::kTracking || run.stamps[i] < 4.0) continue;
+      EXPECT_LT(run.position_errors[i], 3.0) << "the beacons hold the estimate, at t = " << run.stamps[i];
+      if (offset > 0.0)
+        EXPECT_GE(run.height_sigmas[i], 0.9 * offset) << "at t = " << run.stamps[i];
+      else
+        EXPECT_LT(run.height_sigmas[i], 1.0) << "at t = " << run.stamps[i];
+      ++checked;
+    }
+    EXPECT_GT(checked, 40) << "offset " << offset;
   }
 }
 

@@ -13,6 +13,10 @@
 
 namespace beacon_landing {
 
+/*! The range the altimeter of \p range (its mounting) reads to the runway plane from the base
+ *  pose \p runway_from_base, along its axis; 1e9 when the axis does not point down. */
+double predictedPlaneRange(const Eigen::Isometry3d& runway_from_base, const RangeSample& range);
+
 class AltimeterLikelihood {
  public:
   explicit AltimeterLikelihood(const FilterConfig& config) : config_(config) {}
