@@ -150,19 +150,17 @@ filter:
                             # merged, a hot spot into a beacon's, its centroid drawn aside: it is
                             # left out of the fit. On clutter seed 4 such blobs stood 0.5-2.8 px off
                             # with 1.7-3 times the area of their twin on the other row.
-  refine_max_peer_spread_excess: 0.5  # default 0.5, 0 never. At any range, a light
-                            # whose blob's second moments exceed, along some direction, those of
-                            # another associated light at the same range (within 5 %) by more than
-                            # this fraction of that light's mean variance (plus 0.1 px^2) is two
-                            # blobs merged: beacons of one power at one range give one blob, and a
-                            # hot spot draws it out towards itself. On clutter seed 4 one 1.5 px
-                            # into the nearest beacon's blob grew its radius 1.2 times its twin's
-                            # but put 5.5 px^2 on the diagonal; far out, hot spots merged into the
-                            # far beacons' held seed 8 7 m behind for 7 s. 10 seeds of clutter:
-                            # the 10 m band within 0.10 m on 6 (3 without), every seed that locked
-                            # right converged within 5 s (6 of 8 without); tried close in only,
-                            # 0.5 brought 3 of the 5 failing seeds' 10 m band within, 0.25 and 1.0
-                            # two each.
+  refine_max_peer_spread_excess: 0.5  # default 0.5, 0 never. A light whose blob's second
+                            # moments exceed, along some direction, those of another associated
+                            # light at the same range (within 5 %) by more than this fraction of
+                            # that light's mean variance (plus 0.1 px^2) is two blobs merged:
+                            # beacons of one power at one range give one blob, and a hot spot draws
+                            # it out towards itself. Only peers of at least 1.5 px^2 judge (a small
+                            # blob's moments swing with its sub-pixel phase). On clutter seed 4 one
+                            # hot spot 1.5 px into the nearest beacon's blob grew its radius 1.2
+                            # times its twin's but put 5.5 px^2 on the diagonal. 10 seeds of
+                            # clutter: the 10 m band within 0.10 m on 6 (3 without); of the five
+                            # seeds failing without, 0.5 brought three within, 0.25 and 1.0 two.
   refine_outlier_probability: 0.2  # default 0.2, 0 never. Far out (every associated beacon within
                             # 3x the nearest one's range, at least 7 of them) a light whose residual
                             # stands out of the other lights' scatter (an F test of the fit without

@@ -33,10 +33,13 @@ constexpr double kMaxOutlierTestDepthRatio = 3.0;
 constexpr int kMinBlobTestLights = 6;
 constexpr double kMinBlobSlopeLogSpan = 0.05;
 // Two lights are peers (the same blob expected) within this difference of log range; the excess
-// of a blob's second moments over its peer's is judged above this floor: honest peers' moments
-// differ by a few hundredths of a px^2, a sub-pixel blob's by quantisation.
+// of a blob's second moments over its peer's is judged above this floor, and only against a peer
+// whose mean variance is at least kMinPeerVariancePx2: a small blob's moments swing by up to
+// 2.5 px^2 with its sub-pixel phase (default seed 1 far out: 1635 honest lights dropped in one
+// approach against peers under 1.75 px^2, 4 against larger ones), a large one's by hundredths.
 constexpr double kMaxPeerLogDepthSpan = 0.05;
 constexpr double kPeerSpreadFloorPx2 = 0.1;
+constexpr double kMinPeerVariancePx2 = 1.5;
 constexpr double kSteps[6] = {kPositionStep, kPositionStep, kPositionStep, kAngleStep, kAngleStep, kAngleStep};
 
 Eigen::Isometry3d bodyPose(const PoseVector& p) {
@@ -171,24 +174,27 @@ int PoseRefiner::dropOversizedBlobs(const Eigen::Isometry3d& prior_view, const F
 
 int PoseRefiner::dropMergedPeers(const Options& options) const {
   // The size line judges a blob against all ranges, and only close in; a light at the same range
-  // as another judges it far more sharply, at any range. Merged lights draw the region out
-  // towards the intruder, so the excess is looked for along every direction (the largest
-  // eigenvalue of the moments' difference), not in the area: on clutter seed 4 a hot spot 1.5 px
-  // into the nearest beacon's blob left its radius 1.2 times its twin's (under the line's 1.25)
-  // but put 5.5 px^2 of spread on the diagonal, where the twin had 0.01. Far out, where every
-  // blob is a few pixels, hot spots merged into the far beacons' held clutter seed 8 7 m behind
-  // for 7 s. The pass reads every pair before it drops (a light with a merged peer is not itself
-  // suspect), and a pair merged alike keeps both.
+  // as another judges it far more sharply. Merged lights draw the region out towards the
+  // intruder, so the excess is looked for along every direction (the largest eigenvalue of the
+  // moments' difference), not in the area: on clutter seed 4 a hot spot 1.5 px into the nearest
+  // beacon's blob left its radius 1.2 times its twin's (under the line's 1.25) but put 5.5 px^2
+  // of spread on the diagonal, where the twin had 0.01. Blobs too small for their moments to mean
+  // anything are not compared (kMinPeerVariancePx2): compared at any size, far out the test
+  // dropped hundreds of honest lights an approach, and after a 2 s blackout 5 of 10
+  // re-acquisitions locked one spacing off (1 without). The pass reads every pair before it
+  // drops (a light with a merged peer is not itself suspect), and a pair merged alike keeps both.
   if (!(options.max_peer_spread_excess > 0.0)) return 0;
   const size_t n = blob_beacon_.size();
   int dropped = 0;
   for (size_t i = 0; i < n; ++i) {
     for (size_t j = 0; j < n; ++j) {
       if (j == i || std::abs(blob_log_depth_[i] - blob_log_depth_[j]) >= kMaxPeerLogDepthSpan) continue;
+      const double peer_variance = 0.5 * blob_spread_[j].trace();
+      if (peer_variance < kMinPeerVariancePx2) continue;
       const Eigen::Matrix2d excess = blob_spread_[i] - blob_spread_[j];
       const double half_trace = 0.5 * excess.trace(), half_gap = 0.5 * (excess(0, 0) - excess(1, 1));
       const double largest = half_trace + std::sqrt(half_gap * half_gap + excess(0, 1) * excess(0, 1));
-      if (largest <= options.max_peer_spread_excess * 0.5 * blob_spread_[j].trace() + kPeerSpreadFloorPx2) continue;
+      if (largest <= options.max_peer_spread_excess * peer_variance + kPeerSpreadFloorPx2) continue;
       association_[static_cast<size_t>(blob_beacon_[i])] = -1;
       ++dropped;
       break;

@@ -125,19 +125,16 @@ class PoseRefinerTest : public ::testing::Test {
     EXPECT_LT((r.pose.tail<3>() - truth_.tail<3>()).cwiseAbs().maxCoeff(), 1e-6) << r.pose.transpose();
   }
 
-  /*! One light merged with a hot spot: the refinement leaves it out and fits the truth within
-   *  \p tolerance_m (and a thousandth of it in radians), and \p without_the_test (the test
-   *  that caught it off) keeps it, which pulls the fit by more than 50 times that. */
-  void expectOneMergedLightLeftOut(const PoseRefiner::Options& without_the_test, double tolerance_m = 1e-3) {
+  /*! One light merged with a hot spot: the refinement leaves it out and fits the truth, and
+   *  \p without_the_test (the test that caught it off) keeps it, which pulls the fit. */
+  void expectOneMergedLightLeftOut(const PoseRefiner::Options& without_the_test) {
     const RefinementResult r = refine(perturbedPrior(), withoutOutlierTest());
-    ASSERT_TRUE(r.converged);
     EXPECT_EQ(r.associated, static_cast<int>(lights_.size()) - 1);
-    EXPECT_LT((r.pose.head<3>() - truth_.head<3>()).norm(), tolerance_m) << r.pose.transpose();
-    EXPECT_LT((r.pose.tail<3>() - truth_.tail<3>()).cwiseAbs().maxCoeff(), 1e-3 * tolerance_m) << r.pose.transpose();
+    expectTruth(r);
     const RefinementResult pulled = refine(perturbedPrior(), without_the_test);
     ASSERT_TRUE(pulled.converged);
     EXPECT_EQ(pulled.associated, static_cast<int>(lights_.size()));
-    EXPECT_GT((pulled.pose.head<3>() - truth_.head<3>()).norm(), 50.0 * tolerance_m) << "the merged light must pull the fit";
+    EXPECT_GT((pulled.pose.head<3>() - truth_.head<3>()).norm(), 0.05) << "the merged light must pull the fit";
   }
 
   CameraModel camera_ = test::makeCamera(false);
@@ -270,37 +267,40 @@ TEST_F(PoseRefinerTest, KeepsBlobsAsLargeAsTheirRangeGives) {
   expectTruth(r);
 }
 
-// A hot spot merged into one beacon's blob, its radius grown too little for the size line to
-// see (1.1 of what its range gives), but drawn out towards the hot spot: its twin on the other
-// row, at the same range, has a round blob, and the merged one is left out.
+// A hot spot merged into one beacon's blob (saturated, 4.5 px), its radius grown too little for
+// the size line to see (1.1 of what its range gives), but drawn out towards the hot spot: its
+// twin on the other row, at the same range, has a round blob, and the merged one is left out.
 TEST_F(PoseRefinerTest, LeavesOutABlobDrawnOutBeyondItsPeersAtTheSameRange) {
   blobsShrinkingWithRange();
+  for (double& r : lights_.radius_px) r *= 3.0;
   roundBlobs();
   const Eigen::Vector2d towards_hot_spot(0.8, -0.6);
   lights_.radius_px[2] *= 1.1;
-  lights_.spread[2] += 2.0 * towards_hot_spot * towards_hot_spot.transpose();
+  lights_.spread[2] += 4.0 * towards_hot_spot * towards_hot_spot.transpose();
   lights_.ideal[2] += towards_hot_spot;
   PoseRefiner::Options keep = withoutOutlierTest();
   keep.max_peer_spread_excess = 0.0;
   expectOneMergedLightLeftOut(keep);
 }
 
-// Far out, where the size line is not fitted, the peers at the same range still tell.
-TEST_F(PoseRefinerTest, LeavesOutABlobDrawnOutBeyondItsPeersFarOutToo) {
+// A blob of a few pixels: its moments swing with its sub-pixel phase by as much as a merged
+// light's, so small blobs are not compared (far out a comparison dropped hundreds of honest
+// lights an approach).
+TEST_F(PoseRefinerTest, LeavesTheSpreadOfSmallBlobsAlone) {
   lookFromFarOut();
-  roundBlobs();
-  const Eigen::Vector2d towards_hot_spot(0.6, 0.4);
-  lights_.spread[5] += 1.5 * towards_hot_spot * towards_hot_spot.transpose();
-  lights_.ideal[5] += towards_hot_spot;
-  PoseRefiner::Options keep = withoutOutlierTest();
-  keep.max_peer_spread_excess = 0.0;
-  expectOneMergedLightLeftOut(keep, 0.01);  // far out five iterations end within millimetres
+  roundBlobs();  // 1.5 px: 0.56 px^2 per axis
+  const Eigen::Vector2d phase(0.6, 0.4);
+  lights_.spread[5] += 1.5 * phase * phase.transpose();
+  const RefinementResult r = refine(perturbedPrior(), withoutOutlierTest());
+  ASSERT_TRUE(r.converged);
+  EXPECT_EQ(r.associated, static_cast<int>(lights_.size()));
 }
 
 // Round blobs of the sizes their ranges give: twins differ only by their slightly different
 // ranges, and every light is kept.
 TEST_F(PoseRefinerTest, KeepsRoundBlobsOfPeersAtTheSameRange) {
   blobsShrinkingWithRange();
+  for (double& r : lights_.radius_px) r *= 3.0;
   roundBlobs();
   const RefinementResult r = refine(perturbedPrior(), withoutOutlierTest());
   EXPECT_EQ(r.associated, static_cast<int>(lights_.size()));

@@ -49,11 +49,11 @@ class PoseRefiner {
      *  the associated lights' radii give at its range by more than this factor is left out
      *  (filter/refine_max_blob_growth; 0: never). */
     double max_blob_growth = 1.25;
-    /*! At any range, a light whose blob's second moments exceed another
-     *  associated light's at nearly the same range (within 5 %), along some direction, by more
-     *  than this fraction of that light's mean variance (plus 0.1 px^2) is left out: beacons of
-     *  one power at one range give the same blob, and a hot spot merged into one draws it out
-     *  towards itself (filter/refine_max_peer_spread_excess; 0: never). */
+    /*! A light whose blob's second moments exceed another associated light's at nearly the same
+     *  range (within 5 %), along some direction, by more than this fraction of that light's
+     *  mean variance (plus 0.1 px^2; only where that variance is at least 1.5 px^2) is left
+     *  out: beacons of one power at one range give the same blob, and a hot spot merged into one
+     *  draws it out towards itself (filter/refine_max_peer_spread_excess; 0: never). */
     double max_peer_spread_excess = 0.5;
     int min_associated = 4;
     int iterations = 5;
@@ -76,8 +76,8 @@ class PoseRefiner {
   int associate(const Eigen::Isometry3d& prior_view, const NearestLightField& field, const FrameLights& lights,
                  const Options& options) const;
   /*! Leaves out of association_ the beacons whose light is larger than its range gives (close
-   *  in, Options::max_blob_growth) or than a peer's at the same range (everywhere,
-   *  Options::max_peer_spread_excess); returns how many. */
+   *  in, Options::max_blob_growth) or than a peer's at the same range (at any range, blobs
+   *  large enough, Options::max_peer_spread_excess); returns how many. */
   int dropOversizedBlobs(const Eigen::Isometry3d& prior_view, const FrameLights& lights, const Options& options) const;
   /*! The peer test of dropOversizedBlobs, over the lights it collected; returns how many. */
   int dropMergedPeers(const Options& options) const;
