@@ -86,6 +86,14 @@ done
 mkdir -p "$out"
 bag_dir=$(mktemp -d "${TMPDIR:-/tmp}/beacon_landing_bags.XXXXXX")
 trap 'rm -rf "$bag_dir"' EXIT
+# Each job's bag lives here until its replay ends; the distorted scenario's (1280x1024 mono16)
+# take 3.4 GB. A full disk shows only as "simulation_failed", so say so before starting.
+free_kb=$(df -Pk "$bag_dir" | awk 'NR == 2 { print $4 }')
+need_kb=$((jobs * 4 * 1024 * 1024))
+if [[ $free_kb =~ ^[0-9]+$ ]] && (( free_kb < need_kb )); then
+  echo "evaluate_accuracy.sh: warning: $((free_kb / 1024 / 1024)) GB free for the bags in $(dirname "$bag_dir"); a large" \
+       "scenario's bag takes up to 3.4 GB and $jobs are written at once (set TMPDIR elsewhere or --jobs 1)" >&2
+fi
 
 # One run: NAME SEED. Writes OUT/NAME/seedSEED.{report,yaml,log[,csv]} and OUT/NAME/seedSEED.status.
 run_one() {
