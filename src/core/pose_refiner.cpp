@@ -35,8 +35,9 @@ constexpr double kMinBlobSlopeLogSpan = 0.05;
 // Two lights are peers (the same blob expected) within this difference of log range; the excess
 // of a blob's second moments over its peer's is judged above this floor, and only against a peer
 // whose mean variance is at least kMinPeerVariancePx2: a small blob's moments swing by up to
-// 2.5 px^2 with its sub-pixel phase (default seed 1 far out: 1635 honest lights dropped in one
-// approach against peers under 1.75 px^2, 4 against larger ones), a large one's by hundredths.
+// 2.5 px^2 with its sub-pixel phase (default seed 1, compared at any size: 1635 honest lights
+// dropped in one approach, all against peers under 1.75 px^2 and 4 against peers of 1.5 or
+// more), a large one's by hundredths.
 constexpr double kMaxPeerLogDepthSpan = 0.05;
 constexpr double kPeerSpreadFloorPx2 = 0.1;
 constexpr double kMinPeerVariancePx2 = 1.5;
