@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "beacon_landing/core/sensor_likelihoods.hpp"
+
 namespace beacon_landing {
 
 void AltimeterWatch::reset() {
@@ -11,7 +13,7 @@ void AltimeterWatch::reset() {
 
 void AltimeterWatch::add(double residual_m, double sigma_m) {
   if (!std::isfinite(residual_m)) return;
-  const bool outside = std::abs(residual_m) >= 5.0 * sigma_m + 1.0;
+  const bool outside = std::abs(residual_m) >= altimeterOutlierGateM(sigma_m);
   residuals_[static_cast<size_t>(next_)] = outside ? residual_m : 0.0;
   next_ = (next_ + 1) % kWindow;
   count_ = std::min(count_ + 1, kWindow);

@@ -124,6 +124,29 @@ BEACON_LANDING_VECTOR_CLONES void flagPeaks(const Pixel* up, const Pixel* row, c
   }
 }
 
+/*! Weighted sums over a light's pixels: its centroid and the second moments about it. */
+struct RegionMoments {
+  double w = 0.0, wx = 0.0, wy = 0.0, wxx = 0.0, wxy = 0.0, wyy = 0.0;
+
+  void add(double weight, double x, double y) {
+    w += weight;
+    wx += weight * x;
+    wy += weight * y;
+    wxx += weight * x * x;
+    wxy += weight * x * y;
+    wyy += weight * y * y;
+  }
+
+  /*! Sets the centroid and the spread of \p d; needs w > 0. */
+  void describe(Detection* d) const {
+    d->u = wx / w;
+    d->v = wy / w;
+    d->spread_uu = static_cast<float>(std::max(0.0, wxx / w - d->u * d->u));
+    d->spread_uv = static_cast<float>(wxy / w - d->u * d->v);
+    d->spread_vv = static_cast<float>(std::max(0.0, wyy / w - d->v * d->v));
+  }
+};
+
 }  // namespace
 
 BeaconDetector::BeaconDetector(const DetectorConfig& config) : config_(config) {
@@ -323,7 +346,7 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
     const double peak = row(c.y)[c.x];
     // Pixels above half of the peak's height belong to the light (half maximum of the PSF).
     const double region_floor = background + 0.5 * (peak - background);
-    double sum_w = 0.0, sum_wx = 0.0, sum_wy = 0.0, sum_wxx = 0.0, sum_wxy = 0.0, sum_wyy = 0.0;
+    RegionMoments moments;
     int area = 0;
     bool saturated_blob = false;
     size_t stack_size = 0;
@@ -336,13 +359,7 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
     while (stack_size > 0 && area < config_.max_blob_area_px) {
       const PixelXY p = region_stack_[--stack_size];
       const Pixel value = row(p.y)[p.x];
-      const double weight_v = static_cast<double>(value) - background;
-      sum_w += weight_v;
-      sum_wx += weight_v * p.x;
-      sum_wy += weight_v * p.y;
-      sum_wxx += weight_v * p.x * p.x;
-      sum_wxy += weight_v * p.x * p.y;
-      sum_wyy += weight_v * p.y * p.y;
+      moments.add(static_cast<double>(value) - background, p.x, p.y);
       saturated_blob |= (value >= saturated_value);
       ++area;
       const PixelXY neighbours[4] = {{std::max(p.x - 1, 0), p.y},
@@ -363,27 +380,17 @@ void BeaconDetector::detectTyped(const GreyImageView& image, std::vector<Detecti
     // A small region's centroid is refined over its 5x5 surroundings: the half-maximum region of
     // a sub-pixel PSF is lopsided, its weighted neighbourhood is not.
     if (area <= 4) {
-      sum_w = sum_wx = sum_wy = sum_wxx = sum_wxy = sum_wyy = 0.0;
+      moments = RegionMoments();
       for (int dy = -2; dy <= 2; ++dy) {
         for (int dx = -2; dx <= 2; ++dx) {
           const int px = std::clamp(c.x + dx, 0, w - 1), py = std::clamp(c.y + dy, 0, h - 1);
-          const double weight_v = std::max(0.0, row(py)[px] - background);
-          sum_w += weight_v;
-          sum_wx += weight_v * px;
-          sum_wy += weight_v * py;
-          sum_wxx += weight_v * px * px;
-          sum_wxy += weight_v * px * py;
-          sum_wyy += weight_v * py * py;
+          moments.add(std::max(0.0, row(py)[px] - background), px, py);
         }
       }
     }
-    if (!(sum_w > 0.0)) continue;
+    if (!(moments.w > 0.0)) continue;
     Detection d;
-    d.u = sum_wx / sum_w;
-    d.v = sum_wy / sum_w;
-    d.spread_uu = static_cast<float>(std::max(0.0, sum_wxx / sum_w - d.u * d.u));
-    d.spread_uv = static_cast<float>(sum_wxy / sum_w - d.u * d.v);
-    d.spread_vv = static_cast<float>(std::max(0.0, sum_wyy / sum_w - d.v * d.v));
+    moments.describe(&d);
     bool duplicate = false;
     for (const Detection& other : *detections) {
       const double du = other.u - d.u, dv = other.v - d.v;

@@ -647,18 +647,18 @@ class LandingEstimator::Impl {
     // the beacons at nearly the same angles from a height scaled with its range, and dead_beacons
     // seed 8 tracked one 120-200 m behind and 10-16 m low with a height sigma of 1.5 m.
     cov.topLeftCorner<2, 2>() += alias_.spread;
+    // With a fresh reading, an altimeter that keeps disagreeing leaves the height as unsure as
+    // the disagreement (altimeter_watch.hpp): the estimate or the sensor is wrong, and nothing
+    // here says which.
     const Eigen::Vector2d from_beacons = r->pose.position.head<2>() - beacons_.centre();
     const double beacon_range = from_beacons.norm();
-    if (!rangeIsFresh(stamp) && beacon_range > 0.0) {
-      const Eigen::Vector2d away = from_beacons / beacon_range;
-      const double depression = std::max(0.0, r->pose.position.z()) / beacon_range;
-      cov(2, 2) += depression * depression * away.dot(alias_.spread * away);
-    }
-    // An altimeter that keeps disagreeing leaves the height as unsure as the disagreement
-    // (altimeter_watch.hpp): the estimate or the sensor is wrong, and nothing here says which.
     if (rangeIsFresh(stamp)) {
       const double disagreement = altimeter_watch_.persistentDisagreement();
       cov(2, 2) += disagreement * disagreement;
+    } else if (beacon_range > 0.0) {
+      const Eigen::Vector2d away = from_beacons / beacon_range;
+      const double depression = std::max(0.0, r->pose.position.z()) / beacon_range;
+      cov(2, 2) += depression * depression * away.dot(alias_.spread * away);
     }
     r->alias_probability = alias_.probability;
     r->velocity_runway = moments_.velocity;

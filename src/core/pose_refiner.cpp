@@ -276,7 +276,7 @@ bool PoseRefiner::solve(const PoseVector& start, const PoseVector& prior, const 
     }
     if (range != nullptr) {
       const double r = predictedRange(x, *range) - range->range;
-      if (std::abs(r) < 5.0 * altimeter_sigma_m + 1.0) {  // a gross outlier is left out
+      if (std::abs(r) < altimeterOutlierGateM(altimeter_sigma_m)) {  // a gross outlier is left out
         PoseVector j;
         for (int k = 0; k < 6; ++k) {
           PoseVector plus = x, minus = x;

@@ -26,7 +26,7 @@ class AltimeterWatch {
   void reset();
 
   /*! One reading: \p residual_m = reading - the range the estimate predicts, judged against the
-   *  gate the refinement uses (5 \p sigma_m + 1 m). */
+   *  gate the refinement uses (altimeterOutlierGateM, 5 \p sigma_m + 1 m). */
   void add(double residual_m, double sigma_m);
 
   /*! The mean residual of the window's readings out of the gate when they are at least

@@ -17,6 +17,10 @@ namespace beacon_landing {
  *  pose \p runway_from_base, along its axis; 1e9 when the axis does not point down. */
 double predictedPlaneRange(const Eigen::Isometry3d& runway_from_base, const RangeSample& range);
 
+/*! A range reading this far or farther from the prediction (5 sigma plus a metre) is a gross
+ *  outlier: the refinement leaves it out, and the altimeter watch counts it. */
+inline double altimeterOutlierGateM(double sigma_m) { return 5.0 * sigma_m + 1.0; }
+
 class AltimeterLikelihood {
  public:
   explicit AltimeterLikelihood(const FilterConfig& config) : config_(config) {}
