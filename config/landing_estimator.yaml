@@ -169,7 +169,9 @@ filter:
                             # redone, up to 3 a frame. On clutter seed 9 one light 0.7 px off held the
                             # fix 9 m along the line of sight for seconds, where the lights scatter by
                             # 0.05 px and centroid_sigma_px leaves 0.3. 0.2: clutter's worst
-                            # convergence 7 of 10 seeds within 5 s (4 without; 0.05: 6).
+                            # convergence 7 of 10 seeds within 5 s (4 without; 0.05: 6). A dropped
+                            # light stays out of the next frames' fits until its residual is within
+                            # the others' typical scatter (a hot spot stays merged for seconds).
   refine_prior_inflation: 16.0   # default 16. Scale of the particle covariance used as its prior
                             # (16: its sigmas doubled twice). Right after acquisition the cloud
                             # lags along the runway while its spread has already shrunk; at 4 it

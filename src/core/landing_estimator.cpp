@@ -399,6 +399,7 @@ class LandingEstimator::Impl {
   void refine(double stamp, const YawPitchRoll& attitude, double roll_pitch_variance, const BeaconMatch& match) {
     const FilterConfig& f = config_.filter;
     refinement_ = RefinementResult();
+    if (state_ != EstimatorState::kTracking) refiner_.forgetSuspects();
     if (!f.refine || state_ != EstimatorState::kTracking || match.matched < f.min_matched_beacons) return;
     PoseVector prior;
     prior << moments_.position, moments_.yaw, attitude.pitch + moments_.attitude_offset.y(),

@@ -41,6 +41,10 @@ constexpr double kMinBlobSlopeLogSpan = 0.05;
 constexpr double kMaxPeerLogDepthSpan = 0.05;
 constexpr double kPeerSpreadFloorPx2 = 0.1;
 constexpr double kMinPeerVariancePx2 = 1.5;
+// A suspect is readmitted only once its light sits within the others' typical scatter (the F
+// distribution's median), not merely short of the outlier line: judged against a fit that other
+// merged lights still pull, it would come back in the next frame.
+constexpr double kReadmissionTail = 0.5;
 constexpr double kSteps[6] = {kPositionStep, kPositionStep, kPositionStep, kAngleStep, kAngleStep, kAngleStep};
 
 Eigen::Isometry3d bodyPose(const PoseVector& p) {
@@ -63,6 +67,8 @@ void PoseRefiner::setGeometry(const CameraModel& camera, const Eigen::Isometry3d
   base_to_camera_ = base_to_camera;
   beacons_ = beacons;
   association_.assign(beacons.size(), -1);
+  suspect_light_.assign(beacons.size(), -1);
+  suspect_.assign(beacons.size(), 0);
   associated_amplitudes_.reserve(beacons.size());
   for (auto* v : {&blob_log_depth_, &blob_log_radius_}) v->reserve(beacons.size());
   blob_beacon_.reserve(beacons.size());
@@ -204,6 +210,8 @@ int PoseRefiner::dropMergedPeers(const Options& options) const {
   return dropped;
 }
 
+void PoseRefiner::forgetSuspects() { std::fill(suspect_.begin(), suspect_.end(), 0); }
+
 Eigen::Isometry3d PoseRefiner::runwayToCamera(const PoseVector& pose) const {
   return (bodyPose(pose) * base_to_camera_).inverse();
 }
@@ -233,11 +241,11 @@ PoseRefiner::Views PoseRefiner::views(const PoseVector& pose) const {
   return v;
 }
 
-bool PoseRefiner::beaconResidual(const Views& v, size_t beacon, const FrameLights& lights, Eigen::Vector2d* residual,
-                                 Eigen::Matrix<double, 2, 6>* jacobian) const {
+bool PoseRefiner::beaconResidual(const Views& v, size_t beacon, const Eigen::Vector2d& light,
+                                 Eigen::Vector2d* residual, Eigen::Matrix<double, 2, 6>* jacobian) const {
   Eigen::Vector2d pixel;
   if (!project(v.view, beacons_[beacon], &pixel)) return false;
-  *residual = pixel - lights.ideal[static_cast<size_t>(association_[beacon])];
+  *residual = pixel - light;
   for (int k = 0; k < 6; ++k) {
     Eigen::Vector2d p_plus, p_minus;
     project(v.plus[k], beacons_[beacon], &p_plus);
@@ -267,7 +275,7 @@ bool PoseRefiner::solve(const PoseVector& start, const PoseVector& prior, const 
       if (association_[b] < 0) continue;
       Eigen::Vector2d r;
       Eigen::Matrix<double, 2, 6> j;
-      if (!beaconResidual(v, b, lights, &r, &j)) continue;
+      if (!beaconResidual(v, b, lights.ideal[static_cast<size_t>(association_[b])], &r, &j)) continue;
       const double w = huberWeight(r, options) * pixel_weight;
       information.noalias() += w * j.transpose() * j;
       gradient.noalias() += w * j.transpose() * r;
@@ -304,50 +312,67 @@ bool PoseRefiner::solve(const PoseVector& start, const PoseVector& prior, const 
   return true;
 }
 
-int PoseRefiner::worstOutlier(const Fit& fit, int associated, const FrameLights& lights,
-                              const Options& options) const {
-  // Leaving beacon b out lowers the fit's chi-square by d_b = r^T S^-1 r, S = R - J C J^T: its
-  // residual's covariance once the pose's own uncertainty C (which b helped shrink) is taken out,
-  // so a beacon that drags the pose onto itself still shows. d_b is weighed against the scatter
-  // of the other beacons' residuals (an F test, the externally studentised residual), not
-  // against centroid_sigma_px, which leaves room for lens-model errors: on the simulator the
-  // lights scatter by 0.05 px, and one 0.7 px off moved the fix 9 m.
-  const int dof = 2 * (associated - 1) - 6;  // the other beacons' residuals less the pose
-  if (dof < kMinOutlierTestDof) return -1;
-  const PoseMatrix covariance = fit.information.inverse();
-  if (!covariance.allFinite()) return -1;
-  const double variance = options.centroid_sigma_px * options.centroid_sigma_px;
-  const double min_scatter = kMinResidualScalePx * kMinResidualScalePx;  // px^2
-  // The F(2, dof) quantile of the per-beacon tail probability (Bonferroni over the beacons).
-  const double tail = options.outlier_probability / associated;
-  const double critical = 0.5 * dof * (std::pow(tail, -2.0 / dof) - 1.0);
-  const Views v = views(fit.pose);
+PoseRefiner::OutlierTest PoseRefiner::outlierTest(const Fit& fit, int associated, const Options& options) const {
+  OutlierTest test;
+  test.associated = associated;
+  test.chi_square_px = fit.chi_square_px;
+  if (!(options.outlier_probability > 0.0)) return test;
+  test.covariance = fit.information.inverse();
+  if (!test.covariance.allFinite()) return test;
+  test.views = views(fit.pose);
   // One scatter judges every beacon only where their lights are alike: far out every beacon is
   // a blur of the same few pixels. Close in the nearest blobs are tens of pixels wide and their
   // centroids an order of magnitude noisier than the far ones', which the test would drop.
   double min_depth = std::numeric_limits<double>::infinity(), max_depth = 0.0;
   for (size_t b = 0; b < beacons_.size(); ++b) {
     if (association_[b] < 0) continue;
-    const double depth = (v.view * Eigen::Vector3d(beacons_[b].x(), beacons_[b].y(), 0.0)).z();
+    const double depth = (test.views.view * Eigen::Vector3d(beacons_[b].x(), beacons_[b].y(), 0.0)).z();
     min_depth = std::min(min_depth, depth);
     max_depth = std::max(max_depth, depth);
   }
-  if (!(max_depth <= kMaxOutlierTestDepthRatio * min_depth)) return -1;
-  const double total = fit.chi_square_px;
+  test.applicable = max_depth <= kMaxOutlierTestDepthRatio * min_depth;
+  return test;
+}
+
+double PoseRefiner::outlierRatio(const OutlierTest& test, size_t beacon, const Eigen::Vector2d& light, bool in_fit,
+                                 double tail, const Options& options) const {
+  // Leaving beacon b out lowers the fit's chi-square by d_b = r^T S^-1 r, S = R - J C J^T: its
+  // residual's covariance once the pose's own uncertainty C (which b helped shrink) is taken out,
+  // so a beacon that drags the pose onto itself still shows. A light outside the fit has the same
+  // d_b with S = R + J C J^T. d_b is weighed against the scatter of the other beacons' residuals
+  // (an F test, the externally studentised residual), not against centroid_sigma_px, which
+  // leaves room for lens-model errors: on the simulator the lights scatter by 0.05 px, and one
+  // 0.7 px off moved the fix 9 m.
+  const int others = in_fit ? test.associated - 1 : test.associated;
+  const int dof = 2 * others - 6;  // the other beacons' residuals less the pose
+  Eigen::Vector2d r;
+  Eigen::Matrix<double, 2, 6> j;
+  if (dof < kMinOutlierTestDof || !beaconResidual(test.views, beacon, light, &r, &j)) return -1.0;
+  const double variance = options.centroid_sigma_px * options.centroid_sigma_px;
+  const Eigen::Matrix2d pose_share = j * test.covariance * j.transpose();
+  const Eigen::Matrix2d s =
+      (variance / huberWeight(r, options)) * Eigen::Matrix2d::Identity() + (in_fit ? -pose_share : pose_share);
+  const Eigen::LLT<Eigen::Matrix2d> llt(s);
+  if (llt.info() != Eigen::Success) return -1.0;  // b alone fixes part of the pose: no test for it
+  const double deleted = r.dot(llt.solve(r)) * variance;  // px^2, as chi_square_px
+  const double others_chi_square = in_fit ? test.chi_square_px - deleted : test.chi_square_px;
+  const double scatter = std::max(others_chi_square / dof, kMinResidualScalePx * kMinResidualScalePx);
+  // The F(2, dof) quantile of the tail probability.
+  const double critical = 0.5 * dof * (std::pow(tail, -2.0 / dof) - 1.0);
+  return 0.5 * deleted / scatter / critical;
+}
+
+int PoseRefiner::worstOutlier(const Fit& fit, int associated, const FrameLights& lights,
+                              const Options& options) const {
+  const OutlierTest test = outlierTest(fit, associated, options);
+  if (!test.applicable) return -1;
+  const double tail = options.outlier_probability / associated;  // Bonferroni over the beacons
   int worst = -1;
-  double worst_ratio = critical;
+  double worst_ratio = 1.0;
   for (size_t b = 0; b < beacons_.size(); ++b) {
     if (association_[b] < 0) continue;
-    Eigen::Vector2d r;
-    Eigen::Matrix<double, 2, 6> j;
-    if (!beaconResidual(v, b, lights, &r, &j)) continue;
-    const Eigen::Matrix2d s =
-        (variance / huberWeight(r, options)) * Eigen::Matrix2d::Identity() - j * covariance * j.transpose();
-    const Eigen::LLT<Eigen::Matrix2d> llt(s);
-    if (llt.info() != Eigen::Success) continue;  // b alone fixes part of the pose: no test for it
-    const double deleted = r.dot(llt.solve(r)) * variance;  // px^2, as chi_square_px
-    const double scatter = std::max((total - deleted) / dof, min_scatter);
-    const double ratio = 0.5 * deleted / scatter;
+    const double ratio =
+        outlierRatio(test, b, lights.ideal[static_cast<size_t>(association_[b])], true, tail, options);
     if (ratio > worst_ratio) {
       worst_ratio = ratio;
       worst = static_cast<int>(b);
@@ -356,9 +381,40 @@ int PoseRefiner::worstOutlier(const Fit& fit, int associated, const FrameLights&
   return worst;
 }
 
+int PoseRefiner::setAsideSuspects(int associated, const Options& options) {
+  std::fill(suspect_light_.begin(), suspect_light_.end(), -1);
+  if (!(options.outlier_probability > 0.0)) return 0;
+  // Robust fits break down past half their data: the others stay in, for the loop to judge.
+  const int max_set_aside = std::min(associated / 2, associated - options.min_associated);
+  int set_aside = 0;
+  for (size_t b = 0; b < beacons_.size() && set_aside < max_set_aside; ++b) {
+    if (!suspect_[b] || association_[b] < 0) continue;
+    suspect_light_[b] = association_[b];
+    association_[b] = -1;
+    ++set_aside;
+  }
+  return set_aside;
+}
+
+int PoseRefiner::readmitSuspects(const Fit& fit, int associated, const FrameLights& lights, const Options& options) {
+  const OutlierTest test = outlierTest(fit, associated, options);
+  int readmitted = 0;
+  for (size_t b = 0; b < beacons_.size(); ++b) {
+    if (suspect_light_[b] < 0) continue;
+    const size_t light = static_cast<size_t>(suspect_light_[b]);
+    // Judged as the loop would judge it in the fit, against the fit's others.
+    if (test.applicable && outlierRatio(test, b, lights.ideal[light], false, kReadmissionTail, options) > 1.0) continue;
+    association_[b] = suspect_light_[b];
+    suspect_light_[b] = -1;
+    suspect_[b] = 0;
+    ++readmitted;
+  }
+  return readmitted;
+}
+
 RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& prior_covariance,
                                      const NearestLightField& field, const FrameLights& lights, const RangeSample* range,
-                                     double altimeter_sigma_m, const Options& options) const {
+                                     double altimeter_sigma_m, const Options& options) {
   RefinementResult result;
   result.pose = prior;
   result.covariance = prior_covariance;
@@ -370,9 +426,25 @@ RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& 
 
   const PoseMatrix prior_information = prior_covariance.inverse();
   if (!prior_information.allFinite()) return result;
+  // The suspects of earlier frames are left out of the first fit and judged against it: a hot
+  // spot merged into a blob stays merged for seconds, and with several such lights in one frame
+  // each inflates the scatter the others are judged by, so that one frame's test finds none
+  // (clutter seed 8: five of sixteen beacons merged for 8 s, the fix held 7 m off along the
+  // line of sight).
+  int set_aside = setAsideSuspects(result.associated, options);
+  result.associated -= set_aside;
   Fit fit;
   if (!solve(prior, prior, prior_information, result.associated, lights, range, altimeter_sigma_m, options, &fit))
     return result;
+  if (set_aside > 0) {
+    const int readmitted = readmitSuspects(fit, result.associated, lights, options);
+    set_aside -= readmitted;
+    result.associated += readmitted;
+    if (readmitted > 0 && !solve(fit.pose, prior, prior_information, result.associated, lights, range,
+                                 altimeter_sigma_m, options, &fit))
+      return result;
+  }
+  result.outliers = set_aside;
   // A beacon whose light is not its own (a hot spot next to it, the two blobs merged) pulls the
   // whole fit: far out, one such light 1.8 px off moved the fix 20 m along the line of sight
   // (clutter seed 3). The worst one is dropped and the fit redone while it stands out.
@@ -382,6 +454,7 @@ RefinementResult PoseRefiner::refine(const PoseVector& prior, const PoseMatrix& 
     const int worst = worstOutlier(fit, result.associated, lights, options);
     if (worst < 0) break;
     association_[static_cast<size_t>(worst)] = -1;
+    suspect_[static_cast<size_t>(worst)] = 1;
     --result.associated;
     ++result.outliers;
     if (!solve(fit.pose, prior, prior_information, result.associated, lights, range, altimeter_sigma_m, options,

@@ -103,6 +103,12 @@ class PoseRefinerTest : public ::testing::Test {
 
   RefinementResult refine(const PoseVector& prior, const PoseRefiner::Options& options = PoseRefiner::Options()) {
     refiner_.setGeometry(camera_, base_to_camera_, beacons_);
+    return refineNextFrame(prior, options);
+  }
+
+  /*! refine() on the same refiner as the last frame's: what it suspects it still suspects. */
+  RefinementResult refineNextFrame(const PoseVector& prior,
+                                   const PoseRefiner::Options& options = PoseRefiner::Options()) {
     field_.build(lights_.ideal, camera_.idealBoundsMin().x(), camera_.idealBoundsMin().y(), camera_.idealBoundsSize().x(),
                  camera_.idealBoundsSize().y(), 30.0);
     PoseMatrix covariance = PoseMatrix::Zero();
@@ -236,6 +242,36 @@ TEST_F(PoseRefinerTest, DropsTwoLightsThatStandOutOneAfterTheOther) {
   ASSERT_TRUE(r.converged);
   EXPECT_EQ(r.associated, static_cast<int>(lights_.size()) - 2);
   EXPECT_EQ(r.outliers, 2);
+}
+
+// A hot spot merged into a blob stays merged while the approach goes on. Once a light has been
+// found off, a later frame's smaller offset (one that frame's test alone lets through) keeps it
+// out; back on its beacon's projection it is readmitted; a new track forgets the suspicion.
+TEST_F(PoseRefinerTest, KeepsASuspectOutUntilItAgreesWithTheOthersAgain) {
+  lookFromFarOut();
+  addCentroidNoise(0.05);
+  const Eigen::Vector2d honest_light = lights_.ideal[2];
+  const Eigen::Vector2d slight_offset(0.09, -0.07);
+  lights_.ideal[2] = honest_light + slight_offset;
+  ASSERT_EQ(refine(perturbedPrior()).outliers, 0) << "one frame's test alone keeps the slightly offset light";
+
+  lights_.ideal[2] = honest_light + Eigen::Vector2d(0.6, -0.5);
+  ASSERT_EQ(refine(perturbedPrior()).outliers, 1);
+  lights_.ideal[2] = honest_light + slight_offset;
+  const RefinementResult suspected = refineNextFrame(perturbedPrior());
+  ASSERT_TRUE(suspected.converged);
+  EXPECT_EQ(suspected.associated, static_cast<int>(lights_.size()) - 1);
+  EXPECT_EQ(suspected.outliers, 1);
+  ASSERT_TRUE(project(beacons_[2], &lights_.ideal[2]));  // exactly on its beacon's projection
+  const RefinementResult readmitted = refineNextFrame(perturbedPrior());
+  EXPECT_EQ(readmitted.associated, static_cast<int>(lights_.size()));
+  EXPECT_EQ(readmitted.outliers, 0);
+
+  lights_.ideal[2] = honest_light + Eigen::Vector2d(0.6, -0.5);
+  ASSERT_EQ(refineNextFrame(perturbedPrior()).outliers, 1);
+  refiner_.forgetSuspects();
+  lights_.ideal[2] = honest_light + slight_offset;
+  EXPECT_EQ(refineNextFrame(perturbedPrior()).outliers, 0) << "a new track starts without suspects";
 }
 
 // From 300 m the nearest beacons are 200 m away and the farthest 900 m: their blobs differ too

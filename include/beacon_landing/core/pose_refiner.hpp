@@ -6,6 +6,8 @@
  *  also moves roll and pitch, within the IMU's uncertainty, which is how the estimator learns the
  *  IMU's slowly varying attitude error (a few tenths of a degree shift the picture by metres at
  *  long range). Priors on every axis keep it well posed when few beacons are matched.
+ *  A light found not its beacon's stays suspect from frame to frame (a hot spot merged into a
+ *  blob stays merged for seconds): the next fits leave it out until it agrees with them again.
  */
 
 #include <Eigen/Core>
@@ -25,7 +27,8 @@ using PoseMatrix = Eigen::Matrix<double, 6, 6>;
 struct RefinementResult {
   bool converged = false;
   int associated = 0;            // beacons used
-  int outliers = 0;              // of the beacons associated at first, dropped by the outlier test
+  int outliers = 0;              // of the beacons associated at first, left out by the outlier test
+                                 // (this frame's, and the suspects of earlier frames still out)
   PoseVector pose = PoseVector::Zero();
   PoseMatrix covariance = PoseMatrix::Identity();
   double rms_residual_px = 0.0;  // of the associated beacons after refinement
@@ -62,13 +65,16 @@ class PoseRefiner {
   void setGeometry(const CameraModel& camera, const Eigen::Isometry3d& base_to_camera,
                    const std::vector<Eigen::Vector2d>& beacons);
   /*! Sizes the per-light scratch for up to \p max_lights lights: refine() then never allocates. */
-  void reserveLights(size_t max_lights) const { claimants_.reserve(max_lights); }
+  void reserveLights(size_t max_lights) { claimants_.reserve(max_lights); }
+  /*! Clears the suspects (a new track: the lights the old one judged may be honest on this one). */
+  void forgetSuspects();
 
   /*! Refines \p prior (mean and covariance of the same six parameters) against the lights of
-   *  \p field (ideal pixels; \p lights in the field's order). An altimeter range is optional. */
+   *  \p field (ideal pixels; \p lights in the field's order). An altimeter range is optional.
+   *  Remembers the beacons whose lights the outlier test leaves out, for the next frames. */
   RefinementResult refine(const PoseVector& prior, const PoseMatrix& prior_covariance,
                           const NearestLightField& field, const FrameLights& lights, const RangeSample* range,
-                          double altimeter_sigma_m, const Options& options) const;
+                          double altimeter_sigma_m, const Options& options);
 
  private:
   /*! Each beacon's light under \p prior_view, or -1: the association rules of refine(). Returns
@@ -89,9 +95,9 @@ class PoseRefiner {
     Eigen::Isometry3d view, plus[6], minus[6];
   };
   Views views(const PoseVector& pose) const;
-  /*! The residual (projection minus light, ideal pixels) of an associated beacon and its
-   *  Jacobian; false when the beacon is behind the camera. */
-  bool beaconResidual(const Views& v, size_t beacon, const FrameLights& lights, Eigen::Vector2d* residual,
+  /*! The residual (projection minus \p light, ideal pixels) of \p beacon and its Jacobian;
+   *  false when the beacon is behind the camera. */
+  bool beaconResidual(const Views& v, size_t beacon, const Eigen::Vector2d& light, Eigen::Vector2d* residual,
                       Eigen::Matrix<double, 2, 6>* jacobian) const;
   static double huberWeight(const Eigen::Vector2d& residual, const Options& options);
   struct Fit {
@@ -105,9 +111,29 @@ class PoseRefiner {
   bool solve(const PoseVector& start, const PoseVector& prior, const PoseMatrix& prior_information, int associated,
              const FrameLights& lights, const RangeSample* range, double altimeter_sigma_m, const Options& options,
              Fit* fit) const;
+  /*! What the outlier test judges the beacons of a fit by (worstOutlier, readmitSuspects). */
+  struct OutlierTest {
+    bool applicable = false;  // far out, where one scatter judges every light
+    Views views;              // of the fit's pose
+    PoseMatrix covariance = PoseMatrix::Identity();
+    double chi_square_px = 0.0;
+    int associated = 0;       // beacons in the fit
+  };
+  OutlierTest outlierTest(const Fit& fit, int associated, const Options& options) const;
+  /*! How far \p beacon's light stands out of the scatter of the fit's other beacons, over the
+   *  F test's critical value at \p tail (above 1: beyond it); \p in_fit: whether the light is
+   *  one of the fit's. Negative when the beacon cannot be judged. */
+  double outlierRatio(const OutlierTest& test, size_t beacon, const Eigen::Vector2d& light, bool in_fit,
+                      double tail, const Options& options) const;
   /*! Of the \p associated beacons, the one whose residual stands out most from the others'
    *  scatter, if beyond options.outlier_probability; else -1. */
   int worstOutlier(const Fit& fit, int associated, const FrameLights& lights, const Options& options) const;
+  /*! Moves the suspects' lights out of association_ (into suspect_light_), leaving at least half
+   *  of the \p associated beacons in; returns how many. */
+  int setAsideSuspects(int associated, const Options& options);
+  /*! Puts back into association_ the set-aside lights that \p fit's test finds consistent (all of
+   *  them where the test does not run), clearing their suspicion; returns how many. */
+  int readmitSuspects(const Fit& fit, int associated, const FrameLights& lights, const Options& options);
   /*! Ideal-pixel projection of \p beacon through \p runway_to_camera; false when behind the
    *  camera. */
   bool project(const Eigen::Isometry3d& runway_to_camera, const Eigen::Vector2d& beacon, Eigen::Vector2d* pixel) const;
@@ -116,8 +142,10 @@ class PoseRefiner {
   const CameraModel* camera_ = nullptr;
   Eigen::Isometry3d base_to_camera_ = Eigen::Isometry3d::Identity();
   std::vector<Eigen::Vector2d> beacons_;
+  std::vector<char> suspect_;  // per beacon: its light was found not its own, and not yet again
   // Scratch of refine(), kept so that a frame does not allocate.
   mutable std::vector<int> association_;
+  std::vector<int> suspect_light_;  // per beacon: the light set aside this frame, or -1
   mutable std::vector<int> claimants_;  // per light: beacons that fall on it
   mutable std::vector<double> associated_amplitudes_;
   // Per associated beacon: log range, log blob radius, their pairwise slopes (dropOversizedBlobs).
