@@ -224,8 +224,11 @@ alias:
   overlap_tolerance_m: 1.0  # default 1 m. Beacons this close coincide under a shift (survey error).
   min_overlap_fraction: 0.5 # default 0.5. A shift is an alias when it maps at least this fraction
                             # of the beacons (and at least 3) onto beacons.
-  max_aliases: 6            # default 6 (0 to 100). The most overlapping shifts are watched
-                            # (16 beacons in two rows: +-1, +-2, +-3 spacings).
+  max_aliases: 8            # default 8 (0 to 100). The most overlapping shifts are watched
+                            # (16 beacons in two rows: +-1, +-2, +-3 spacings and the swap of the
+                            # rows, which maps half of them: with 6 the swap was left out, and
+                            # crosswind_strong seed 1, its runway at the edge of the view, tracked
+                            # the other row 24 m aside with 5 % of its frames within 3 sigma).
   resolution_px: 4.5        # default 4.5 px. A ground point closer than this in the image to a
                             # nearer one is not looked at: far down the rows their lights merge.
   min_looks: 5              # default 5 frames. A point counts once it has been looked at this

@@ -28,6 +28,17 @@ TEST(LayoutAliases, ARegularLayoutAliasesByWholeSpacingsAlongTheRows) {
   EXPECT_TRUE(containsShift(findLayoutAliases(test::makeRunway().beacons, 1.0, 0.5, 100), 0.0, 24.0));
 }
 
+// The defaults watch the swap of the two rows too: in a strong crosswind one row may be all the
+// camera sees, and the estimate may lock on the other (crosswind_strong seed 1, 24 m aside).
+TEST(LayoutAliases, TheDefaultsWatchTheSwapOfTheRows) {
+  const AliasConfig defaults;
+  const std::vector<Eigen::Vector2d> aliases = findLayoutAliases(
+      test::makeRunway().beacons, defaults.overlap_tolerance_m, defaults.min_overlap_fraction, defaults.max_aliases);
+  EXPECT_TRUE(containsShift(aliases, 0.0, 24.0));
+  EXPECT_TRUE(containsShift(aliases, 0.0, -24.0));
+  EXPECT_TRUE(containsShift(aliases, 300.0, 0.0)) << "and every spacing it watched before";
+}
+
 TEST(LayoutAliases, SurveyErrorsWithinTheToleranceKeepTheAlias) {
   std::vector<Eigen::Vector2d> beacons = test::makeRunway().beacons;
   std::mt19937 rng(5);

@@ -97,7 +97,7 @@ struct AliasConfig {
   bool enabled = true;                 // alias/enabled
   double overlap_tolerance_m = 1.0;    // alias/overlap_tolerance_m: beacons this close coincide under a shift
   double min_overlap_fraction = 0.5;   // alias/min_overlap_fraction: of the beacons a shift must map onto beacons
-  int max_aliases = 6;                 // alias/max_aliases: the most overlapping shifts watched
+  int max_aliases = 8;                 // alias/max_aliases: the most overlapping shifts watched
   double resolution_px = 4.5;          // alias/resolution_px: a ground point this close to a nearer one is not looked at
   int min_looks = 5;                   // alias/min_looks: frames a point is looked at before it counts
   double dead_beacon_probability = 0.01;  // alias/dead_beacon_probability: of a beacon being dark (prior mean)
