@@ -140,8 +140,11 @@ class AliasMonitorTest : public ::testing::Test {
 };
 
 TEST_F(AliasMonitorTest, TheRowsEndsRuleTheAliasesOut) {
-  // Before any ground point has been looked at config_.min_looks times, nothing is ruled out.
-  EXPECT_NEAR(frame(4.0).probability, 6.0 / 7.0, 1e-9);  // 500 m out
+  // Before any ground point has been looked at config_.min_looks times, nothing is ruled out:
+  // K aliases and the estimate alike, the aliases keep K / (K + 1).
+  const double aliases = static_cast<double>(monitor_.aliases().size());
+  ASSERT_EQ(aliases, 8.0) << "+-1, +-2, +-3 spacings and the rows' swap";
+  EXPECT_NEAR(frame(4.0).probability, aliases / (aliases + 1.0), 1e-9);  // 500 m out
   AliasAssessment a;
   for (int i = 1; i <= 25; ++i) a = frame(4.0 + 0.04 * i);
   // One spacing on, the pose puts the nearest pair on dark ground (two dead beacons); one
