@@ -20,6 +20,7 @@ add_library(beacon_landing_core
   src/core/approach_guidance.cpp
   src/core/integrity_monitor.cpp
   src/core/alias_monitor.cpp
+  src/core/alias_probe_gate.cpp
   src/core/landing_estimator.cpp)
 target_compile_options(beacon_landing_core PRIVATE ${BEACON_LANDING_WARNINGS})
 # Nothing reads errno after a math call: without it sqrt vectorises and sin/cos pairs fuse.

@@ -16,6 +16,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_approach_guidance.cpp
     test/core/test_integrity_monitor.cpp
     test/core/test_alias_monitor.cpp
+    test/core/test_alias_probe_gate.cpp
     test/core/test_position_smoother.cpp
     test/core/test_altimeter_watch.cpp
     test/core/test_pose_refiner.cpp

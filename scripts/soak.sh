@@ -73,6 +73,11 @@ sleep 3
 # advertising it would be lost to the connection race on the first loop.
 rosbag play --clock -l -q -d 2 "$dir/soak.bag" > "$dir/play.log" 2>&1 &
 pids+=($!)
+# The status of every frame and the IMU as they arrived: a degraded frame in the log can then be
+# told apart (the estimator's state there, how late the IMU was).
+rosbag record -q -O "$dir/status.bag" /landing_estimator/status /imu/data __name:=soak_recorder \
+  > "$dir/record.log" 2>&1 &
+pids+=($!)
 play_start=$(date +%s.%N)
 echo "t_s,rss_kb" > "$dir/rss.csv"
 end=$(( $(date +%s) + $(awk -v m="$minutes" 'BEGIN { printf "%d", m * 60 }') ))
@@ -89,4 +94,4 @@ timeout 5 rostopic echo -n 1 /landing_estimator/status > "$dir/status_last.txt" 
 cleanup
 trap - EXIT
 /usr/bin/python3 "$repo/scripts/soak_report.py" --rss "$dir/rss.csv" --log "$dir/launch.log" \
-  --bag-seconds "$bag_s" --manager-alive "$alive" --ros-log-dir "$dir/ros_log"
+  --bag-seconds "$bag_s" --manager-alive "$alive" --ros-log-dir "$dir/ros_log" --status-bag "$dir/status.bag"

@@ -17,6 +17,7 @@ p.add_argument("--bag-seconds", type=float, required=True)
 p.add_argument("--manager-alive", type=int, default=1)
 p.add_argument("--max-growth-mb", type=float, default=1.0)
 p.add_argument("--ros-log-dir", default="")
+p.add_argument("--status-bag", default="", help="the run's /landing_estimator/status and /imu/data, as recorded")
 a = p.parse_args()
 
 rows = [(float(r["t_s"]), int(r["rss_kb"])) for r in csv.DictReader(open(a.rss)) if r["rss_kb"]]
@@ -67,6 +68,37 @@ total = sum(v[0] for v in unexpected.values())
 print(f"  other log lines: {total} ({len(unexpected)} kinds)")
 for key, (count, first) in sorted(unexpected.items(), key=lambda kv: -kv[1][0])[:25]:
     print(f"    {count:5d} x  {first[:220]}")
+
+def degraded_frames(path):
+    """Tracked frames that found none of the beacons in view, with how late the IMU was: the
+    newest IMU stamp received before the frame's status, against the frame's stamp."""
+    import rosbag  # only with a status bag: the report runs without ROS otherwise
+
+    newest_imu, frames, found = None, 0, []
+    for topic, msg, t in rosbag.Bag(path).read_messages(topics=["/landing_estimator/status", "/imu/data"]):
+        if topic == "/imu/data":
+            newest_imu = msg.header.stamp.to_sec()
+            continue
+        frames += 1
+        if msg.state == msg.TRACKING and msg.visible_beacons > 0 and msg.matched_beacons == 0:
+            stamp = msg.header.stamp.to_sec()
+            imu_lead = None if newest_imu is None else newest_imu - stamp
+            found.append((stamp, msg, imu_lead))
+    return frames, found
+
+
+if a.status_bag:
+    try:
+        frames, found = degraded_frames(a.status_bag)
+        print(f"  recorded statuses: {frames}; tracked frames with none of the beacons in view found: {len(found)}")
+        for stamp, msg, imu_lead in found[:10]:
+            lead = "no IMU yet" if imu_lead is None else f"newest IMU {imu_lead * 1e3:+.0f} ms from the frame"
+            print(f"    stamp {stamp:.2f}: {msg.visible_beacons} expected, {msg.detections} lights, "
+                  f"{msg.distance_to_landing_point_m:.0f} m out, {lead}, "
+                  f"latency {msg.latency_ms:.1f} ms (stamp to publication {msg.stamp_latency_ms:.0f} ms)")
+    except Exception as error:  # a truncated bag after a crash must not hide the rest of the report
+        print(f"  status bag unreadable: {error}")
+
 ok = a.manager_alive == 1 and growth_mb < a.max_growth_mb and total == 0
 if not a.manager_alive:
     print("soak: the nodelet manager died")

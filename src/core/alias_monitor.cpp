@@ -34,15 +34,6 @@ int overlapUnder(const std::vector<Eigen::Vector2d>& beacons, const Eigen::Vecto
 }
 }  // namespace
 
-bool staysClearOfAliases(const Eigen::Matrix2d& position_covariance, const std::vector<Eigen::Vector2d>& aliases) {
-  for (const Eigen::Vector2d& shift : aliases) {
-    const double length = shift.norm();
-    const double variance = shift.dot(position_covariance * shift) / (length * length);
-    if (!(3.0 * std::sqrt(variance) < 0.5 * length)) return false;
-  }
-  return true;
-}
-
 std::vector<Eigen::Vector2d> findLayoutAliases(const std::vector<Eigen::Vector2d>& beacons, double tolerance_m,
                                                double min_overlap_fraction, int max_aliases) {
   const int min_overlap = std::max(

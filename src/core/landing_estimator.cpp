@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "beacon_landing/core/alias_monitor.hpp"
+#include "beacon_landing/core/alias_probe_gate.hpp"
 #include "beacon_landing/core/altimeter_watch.hpp"
 #include "beacon_landing/core/beacon_likelihood.hpp"
 #include "beacon_landing/core/geometry.hpp"
@@ -103,7 +104,7 @@ class LandingEstimator::Impl {
 
   /*! A new prior (start, initialpose): a fresh cloud from it, and where to start again from. */
   void startFromPrior(const Eigen::Vector3d& position, double yaw, const Eigen::Vector4d& sigma) {
-    lock_verified_ = lost_verified_lock_ = false;
+    alias_probes_.reset();
     seed(position, yaw, sigma, false);
     prior_track_.start(position, yaw, sigma);
   }
@@ -259,7 +260,12 @@ class LandingEstimator::Impl {
 
     const bool coasting = state_ == EstimatorState::kLost || imu_timed_out;
     motion_.predict(dt, yaw_change, coasting ? kLostNoiseScale : 1.0, &particles_, &rng_);
-    if (probingForAliases(image.stamp)) motion_.injectAlongRunway(&particles_, &rng_);
+    // Probe for along-runway aliases until the lock has held for a while; afterwards the motion
+    // model is the better judge (near the ground a regular row looks the same one spacing on).
+    const bool settling =
+        state_ != EstimatorState::kTracking || image.stamp - tracking_since_ < config_.filter.injection_confirm_s;
+    if (settling && alias_probes_.allows(moments_.pose_covariance.topLeftCorner<2, 2>(), alias_monitor_.aliases()))
+      motion_.injectAlongRunway(&particles_, &rng_);
 
     beacons_.prepare(camera_, base_to_camera_, imu_ypr.roll, imu_ypr.pitch);
     LikelihoodParameters lp;
@@ -306,23 +312,6 @@ class LandingEstimator::Impl {
     result->processing_time_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return InputVerdict::kAccepted;
-  }
-
-  /*! Whether this frame probes for along-runway aliases (motion_model.hpp): until the lock has
-   *  held for a while, afterwards the motion model is the better judge (near the ground a
-   *  regular row looks the same one spacing on). Not after the loss of a lock that the alias
-   *  watch had verified, while the coasting cloud stays clear of the aliases
-   *  (staysClearOfAliases): the coast tells them apart, and a probe could only
-   *  win the lottery of a stretch where the layout's ends are out of view (faults_blackout
-   *  seed 3 re-acquired the truth, the watch starting over gave the aliases 0.67 at 200 m, and
-   *  3.4 s on a probe carried the cloud one spacing on for good). */
-  bool probingForAliases(double stamp) {
-    if (state_ == EstimatorState::kTracking && stamp - tracking_since_ >= config_.filter.injection_confirm_s)
-      return false;
-    if (!lost_verified_lock_) return true;
-    if (staysClearOfAliases(moments_.pose_covariance.topLeftCorner<2, 2>(), alias_monitor_.aliases())) return false;
-    lost_verified_lock_ = false;  // spread towards an alias: the coast no longer tells them apart
-    return true;
   }
 
   /*! Acquisition: moves a share of the particles onto poses that two of this frame's lights
@@ -478,7 +467,7 @@ class LandingEstimator::Impl {
     alias_ = alias_monitor_.update(position, yaw, attitude.roll, attitude.pitch, attitude_offset, camera_,
                                    base_to_camera_, light_field_, config_.filter.match_radius_px,
                                    1.0 - config_.integrity.confidence);
-    if (!alias_.not_ruled_out) lock_verified_ = true;
+    if (!alias_.not_ruled_out) alias_probes_.lockVerified();
   }
 
   static PositionSmootherOptions smootherOptions(const FilterConfig& f) {
@@ -569,8 +558,7 @@ class LandingEstimator::Impl {
       case EstimatorState::kTracking:
         if (imu_timed_out || (!usable && stamp - last_usable_stamp_ > f.lost_timeout_s)) {
           state_ = EstimatorState::kLost;
-          lost_verified_lock_ = lock_verified_;
-          lock_verified_ = false;
+          alias_probes_.lockLost();
           poor_streak_ = 0;
         }
         break;
@@ -750,6 +738,7 @@ class LandingEstimator::Impl {
   RefinementResult refinement_;
   AliasMonitor alias_monitor_;
   AliasAssessment alias_;
+  AliasProbeGate alias_probes_;
   AltimeterWatch altimeter_watch_;
   double last_watched_range_stamp_ = -1.0;
   PositionSmoother smoother_;
@@ -763,9 +752,6 @@ class LandingEstimator::Impl {
   int usable_streak_ = 0, poor_streak_ = 0;
   double last_usable_stamp_ = -1.0;
   double tracking_since_ = -1.0;
-  // The alias watch ruled the aliases out on the current lock; and on the lock lost last, while
-  // the coast has not spread towards an alias since (probingForAliases). A new prior clears both.
-  bool lock_verified_ = false, lost_verified_lock_ = false;
   bool reseeded_ = false;
   ImuSample last_attitude_;
   double previous_imu_yaw_ = 0.0;

@@ -50,25 +50,6 @@ TEST(LayoutAliases, SurveyErrorsWithinTheToleranceKeepTheAlias) {
   EXPECT_NEAR(aliases[0].y(), 0.0, 0.3);
 }
 
-// After the loss of a verified lock the coast alone tells the pose from its aliases while its
-// cloud stays clear of them: 3 sigma towards each under half its shift. Only the spread towards
-// an alias counts (a cloud long across the runway is clear of the along-runway aliases).
-TEST(LayoutAliases, ACoastingCloudStaysClearOfAliasesUnderHalfTheirShiftAtThreeSigma) {
-  const std::vector<Eigen::Vector2d> aliases = findLayoutAliases(test::makeRunway().beacons, 1.0, 0.5, 6);
-  ASSERT_FALSE(aliases.empty());
-  const auto covariance = [](double sigma_along, double sigma_across) {
-    return Eigen::Vector2d(sigma_along * sigma_along, sigma_across * sigma_across).asDiagonal().toDenseMatrix();
-  };
-  EXPECT_TRUE(staysClearOfAliases(covariance(5.0, 5.0), aliases));
-  EXPECT_TRUE(staysClearOfAliases(covariance(16.0, 100.0), aliases));  // 48 m < 50 m towards 100 m
-  EXPECT_FALSE(staysClearOfAliases(covariance(17.0, 1.0), aliases));   // 51 m
-  Eigen::Matrix2d tilted = covariance(17.0, 1.0);
-  const Eigen::Matrix2d turn = Eigen::Rotation2Dd(degToRad(30.0)).toRotationMatrix();
-  tilted = turn * tilted * turn.transpose();  // 17 m along a line 30 deg off the runway
-  EXPECT_TRUE(staysClearOfAliases(tilted, aliases));
-  EXPECT_TRUE(staysClearOfAliases(covariance(1e3, 1e3), {})) << "no aliases, nothing to stay clear of";
-}
-
 TEST(LayoutAliases, AnIrregularLayoutHasNone) {
   std::vector<Eigen::Vector2d> beacons;
   for (double x : {-100.0, -30.0, 90.0, 170.0, 330.0, 380.0, 510.0, 600.0}) beacons.emplace_back(x, 12.0);

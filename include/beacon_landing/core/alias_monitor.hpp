@@ -43,11 +43,6 @@ namespace beacon_landing {
 std::vector<Eigen::Vector2d> findLayoutAliases(const std::vector<Eigen::Vector2d>& beacons, double tolerance_m,
                                                double min_overlap_fraction, int max_aliases);
 
-/*! Whether a cloud of horizontal \p position_covariance (runway x-y, m^2) stays clear of every
- *  shift in \p aliases: 3 sigma towards each under half of it, so that the cloud alone tells the
- *  pose from its aliases. True when there are none. */
-bool staysClearOfAliases(const Eigen::Matrix2d& position_covariance, const std::vector<Eigen::Vector2d>& aliases);
-
 /*! What the ground points say about the estimate against its aliases. */
 struct AliasAssessment {
   /*! Posterior mass of all aliases together, equal priors: near 0 when the points rule them
