@@ -383,6 +383,12 @@ class LandingEstimator::Impl {
     return rotationFromYawPitchRoll(moments_.yaw, attitude.pitch + offset.y(), attitude.roll + offset.x());
   }
 
+  /*! The estimate's attitude: the fix's when the refinement converged, else the cloud's. */
+  Eigen::Matrix3d estimateRotation(const YawPitchRoll& attitude) const {
+    const PoseVector& p = refinement_.pose;  // x y z yaw pitch roll
+    return refinement_.converged ? rotationFromYawPitchRoll(p(3), p(4), p(5)) : cloudRotation(attitude);
+  }
+
   void weighAuxiliarySensors(double stamp, const YawPitchRoll& attitude) {
     // Each reading is used once: reusing one reading on several frames would count it as
     // independent evidence again and again.
@@ -435,14 +441,8 @@ class LandingEstimator::Impl {
     if (!rangeIsFresh(stamp) || !(range_.stamp > last_watched_range_stamp_)) return;
     last_watched_range_stamp_ = range_.stamp;
     Eigen::Isometry3d runway_from_base = Eigen::Isometry3d::Identity();
-    if (refinement_.converged) {
-      const PoseVector& p = refinement_.pose;  // x y z yaw pitch roll
-      runway_from_base.linear() = rotationFromYawPitchRoll(p(3), p(4), p(5));
-      runway_from_base.translation() = p.head<3>();
-    } else {
-      runway_from_base.linear() = cloudRotation(attitude);
-      runway_from_base.translation() = moments_.position;
-    }
+    runway_from_base.linear() = estimateRotation(attitude);
+    runway_from_base.translation() = refinement_.converged ? refinement_.pose.head<3>() : moments_.position;
     altimeter_watch_.add(range_.range - predictedPlaneRange(runway_from_base, range_),
                          config_.filter.altimeter_sigma_m);
   }
@@ -499,9 +499,7 @@ class LandingEstimator::Impl {
                           imu_.meanSpecificForce(smoother_.stamp(), stamp, &specific_force_base) &&
                           std::abs(specific_force_base.norm() / kStandardGravity - 1.0) < 0.5;
     if (measured) {
-      const Eigen::Matrix3d runway_from_base =
-          refinement_.converged ? rotationFromYawPitchRoll(p(3), p(4), p(5)) : cloudRotation(attitude);
-      acceleration = runway_from_base * specific_force_base - Eigen::Vector3d(0.0, 0.0, kStandardGravity);
+      acceleration = estimateRotation(attitude) * specific_force_base - Eigen::Vector3d(0.0, 0.0, kStandardGravity);
     }
     if (!refinement_.converged) {
       if (state_ != EstimatorState::kTracking || !smoother_.coast(stamp, measured ? &acceleration : nullptr))

@@ -402,7 +402,8 @@ int PoseRefiner::readmitSuspects(const Fit& fit, int associated, const FrameLigh
   for (size_t b = 0; b < beacons_.size(); ++b) {
     if (suspect_light_[b] < 0) continue;
     const size_t light = static_cast<size_t>(suspect_light_[b]);
-    // Judged as the loop would judge it in the fit, against the fit's others.
+    // Judged against the fit's others as the loop judges the fit's own lights, but at the
+    // readmission tail (kReadmissionTail), stricter than the outlier line.
     if (test.applicable && outlierRatio(test, b, lights.ideal[light], false, kReadmissionTail, options) > 1.0) continue;
     association_[b] = suspect_light_[b];
     suspect_light_[b] = -1;
